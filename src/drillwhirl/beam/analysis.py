@@ -53,7 +53,7 @@ from scipy.optimize import brentq
 
 from ..errors import InputError
 from .assembly import Parts, assemble_parts
-from .mesh import Mesh, mesh as make_mesh
+from .meshing import Mesh, mesh as make_mesh
 from .string import DrillString
 from .axial import string_weight
 
@@ -161,7 +161,7 @@ def frequency_sweep(
         Number of modes, 1 <= n_modes <= number of free DOFs.
     geometric : {"exact", "averaged"}
     elements, extra_nodes_m : optional
-        Mesh options, see :func:`~drillwhirl.beam.mesh.mesh`.
+        Mesh options, see :func:`~drillwhirl.beam.meshing.mesh`.
     parts : Parts, optional
         Pre-assembled matrices (reused across calls).
     vectors : bool

@@ -47,7 +47,7 @@ from .elements import (
     mass_matrix,
     stiffness_matrix,
 )
-from .mesh import Mesh, mesh as make_mesh
+from .meshing import Mesh, mesh as make_mesh
 from .string import DrillString
 
 __all__ = [
@@ -219,7 +219,7 @@ def assemble(
     elements : int, optional
         Override the total element count.
     extra_nodes_m : iterable of float, optional
-        Depths (m) that must be nodes (e.g. stabilisers), see :func:`~drillwhirl.beam.mesh.mesh`.
+        Depths (m) that must be nodes (e.g. stabilisers), see :func:`~drillwhirl.beam.meshing.mesh`.
     mesh, parts : optional
         Reuse a mesh / pre-assembled parts (then ``elements``/``extra_nodes_m`` are ignored).
 

@@ -42,7 +42,7 @@ from ..errors import InputError
 from .analysis import build_parts, frequency_sweep, min_hook_load
 from .axial import axial_force, neutral_point, string_weight, weight_above
 from .elements import hermite_shape
-from .mesh import Mesh
+from .meshing import Mesh
 from .string import DrillString, string_from_table, string_to_table
 
 __all__ = [
