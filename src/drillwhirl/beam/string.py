@@ -36,6 +36,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..errors import InputError
 
 __all__ = [
@@ -84,7 +86,7 @@ def _number(value: Any, field_: str, unit: str, *, positive: bool = True,
     bound = "> 0" if positive else ">= 0"
     if minimum is not None:
         bound = f">= {minimum:g}"
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.number)):
         raise InputError(field_, value, f"a finite number {bound} {unit}")
     v = float(value)
     if not math.isfinite(v):
@@ -98,7 +100,8 @@ def _number(value: Any, field_: str, unit: str, *, positive: bool = True,
 
 
 def _integer(value: Any, field_: str, minimum: int = 1) -> int:
-    if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) \
+            or value < minimum:
         raise InputError(field_, value, f"an integer >= {minimum}")
     return int(value)
 
@@ -254,18 +257,25 @@ class DrillString:
         """Elements per section (before any extra nodes are inserted).
 
         Per-section counts when every section has one; otherwise the total
-        (``elements`` or 20) shared out by length: one element per section first, then
-        each further element goes to the section whose elements are currently longest
-        (ties: the upper section).  For two equal 150 m sections and 20 elements: 10 + 10.
+        (``elements`` or 20) shared out in proportion to length by largest remainders
+        (Hamilton's method; quota :math:`q_k = n L_k / L`, at least one element per
+        section, ties to the upper section).  Two equal 150 m sections, 20 elements:
+        10 + 10; 100 m over 200 m: 7 + 13.
         """
         given = [s.elements for s in self.sections]
         if all(g is not None for g in given):
             return tuple(int(g) for g in given)  # type: ignore[arg-type]
         total = DEFAULT_ELEMENTS if self.elements is None else self.elements
-        counts = [1] * len(self.sections)
-        for _ in range(total - len(counts)):
-            k = max(range(len(counts)), key=lambda i: (self.sections[i].length_m / counts[i], -i))
+        lengths = [sec.length_m for sec in self.sections]
+        quota = [total * x / sum(lengths) for x in lengths]
+        counts = [max(1, math.floor(q)) for q in quota]
+        idx = range(len(counts))
+        while sum(counts) < total:
+            k = max(idx, key=lambda i: (quota[i] - counts[i], -i))
             counts[k] += 1
+        while sum(counts) > total:  # only after the one-per-section minimum
+            k = max((i for i in idx if counts[i] > 1), key=lambda i: (counts[i] - quota[i], i))
+            counts[k] -= 1
         return tuple(counts)
 
     @property
@@ -288,7 +298,9 @@ def _check_string_settings(s: Any, where: str) -> None:
         raise InputError(f"{where}.sections[{i}].elements", None,
                          "give elements for every section or for none")
     if s.elements is not None:
-        _integer(s.elements, f"{where}.elements", minimum=len(secs))
+        n_el = _integer(s.elements, f"{where}.elements", minimum=len(secs))
+        if isinstance(s, DrillString):
+            object.__setattr__(s, "elements", n_el)
         if n_given == len(secs) and sum(given) != s.elements:
             raise InputError(f"{where}.elements", s.elements,
                              f"equal to the sum of the per-section elements ({sum(given)})")
