@@ -204,10 +204,11 @@ def test_min_hook_load_cross_check(paper, hmins, n):
     assert min_hook_load(parts=parts, method="brentq") == pytest.approx(h, rel=1e-9)
 
 
-def test_frequency_sweep_matches_per_hook_load_eigh(paper):
+@pytest.mark.parametrize("solver", ["subset", "batched"])
+def test_frequency_sweep_matches_per_hook_load_eigh(paper, solver):
     h = np.linspace(1.0e6, 4.0e6, 7)
     parts = build_parts(paper)
-    f = frequency_sweep(None, h, 5, parts=parts)
+    f = frequency_sweep(None, h, 5, parts=parts, solver=solver)
     for i, hh in enumerate(h):
         a = assemble(paper, hh, parts=parts)
         w2 = sla.eigh(a.K, a.M, eigvals_only=True)[:5]

@@ -14,8 +14,10 @@ a negative frequency marks an unstable (buckled) mode, :math:`\omega^2 < 0`.
 problem becomes the standard one :math:`(\tilde A + H \tilde B)\,u = \omega^2 u`,
 :math:`\tilde A = L^{-1}(K_e + K_{g0})L^{-\mathsf{T}}`,
 :math:`\tilde B = L^{-1}K_{g1}L^{-\mathsf{T}}`, :math:`q = L^{-\mathsf{T}} u`; the
-transformed matrices are built once and the stack over hook loads is diagonalised in one
-batched ``numpy.linalg.eigh`` call.
+transformed matrices are built once; then each hook load costs one matrix addition and
+one partial symmetric eigen-solve (LAPACK ``syevr``, first ``n`` pairs only), or --
+when many modes are wanted -- the stack over hook loads is diagonalised in one batched
+``numpy.linalg.eigh`` call.
 
 **Minimum hook load.**  :math:`K_{g1}` (unit uniform tension) is symmetric positive
 semi-definite, :math:`q^\mathsf{T}K_{g1}q = \int w'^2\,\mathrm{d}z`, and its null space
@@ -147,6 +149,7 @@ def frequency_sweep(
     extra_nodes_m: Iterable[float] | None = None,
     parts: Parts | None = None,
     vectors: bool = True,
+    solver: str = "auto",
     chunk: int = 256,
 ) -> Modes:
     """First ``n_modes`` frequencies (and mode vectors) at every hook load.
@@ -166,6 +169,11 @@ def frequency_sweep(
         Pre-assembled matrices (reused across calls).
     vectors : bool
         Also return mode vectors.
+    solver : {"auto", "subset", "batched"}
+        ``"subset"``: per hook load, LAPACK ``syevr`` for the first ``n_modes``
+        eigenpairs only of the transformed matrix; ``"batched"``: one stacked
+        ``numpy.linalg.eigh`` over all hook loads (all eigenpairs).  ``"auto"``:
+        subset when ``4 n_modes < n_free`` (measured faster there), else batched.
     chunk : int
         Hook loads per batched ``eigh`` call (bounds memory).
 
@@ -189,16 +197,32 @@ def frequency_sweep(
     bt = _sym(linv @ b @ linv.T)
     w2 = np.empty((h.size, n_modes))
     vec = np.zeros((h.size, parts.mesh.n_dofs, n_modes)) if vectors else None
-    for s in range(0, h.size, chunk):
-        hs = h[s:s + chunk]
-        c = at[None, :, :] + hs[:, None, None] * bt[None, :, :]
-        if vectors:
-            ev, u = np.linalg.eigh(c)
-            q = np.einsum("ji,hjk->hik", linv, u[:, :, :n_modes])  # L^-T u
-            vec[s:s + chunk][:, parts.free_dofs, :] = q
-        else:
-            ev = np.linalg.eigvalsh(c)
-        w2[s:s + chunk] = ev[:, :n_modes]
+    if solver == "auto":
+        solver = "subset" if 4 * n_modes < nf else "batched"
+    if solver == "subset":
+        # LAPACK syevr computes only the wanted eigenpairs of each (tiny) dense matrix
+        for i, hh in enumerate(h):
+            if vectors:
+                ev, u = sla.eigh(at + hh * bt, subset_by_index=[0, n_modes - 1], driver="evr",
+                                 check_finite=False)
+                vec[i][parts.free_dofs] = linv.T @ u
+            else:
+                ev = sla.eigh(at + hh * bt, eigvals_only=True, driver="evr",
+                              subset_by_index=[0, n_modes - 1], check_finite=False)
+            w2[i] = ev
+    elif solver == "batched":
+        for s in range(0, h.size, chunk):
+            hs = h[s:s + chunk]
+            c = at[None, :, :] + hs[:, None, None] * bt[None, :, :]
+            if vectors:
+                ev, u = np.linalg.eigh(c)
+                q = np.einsum("ji,hjk->hik", linv, u[:, :, :n_modes])  # L^-T u
+                vec[s:s + chunk][:, parts.free_dofs, :] = q
+            else:
+                ev = np.linalg.eigvalsh(c)
+            w2[s:s + chunk] = ev[:, :n_modes]
+    else:
+        raise InputError("solver", solver, "one of auto, subset, batched")
     return Modes(hook_load_n=h, omega2=w2, frequency_hz=signed_frequency_hz(w2),
                  vectors=vec, parts=parts)
 
