@@ -1,0 +1,502 @@
+"""Compiled integration kernels (Numba).
+
+The kernels integrate a generic first-order system ``du/dt = f(t, u)`` given by compiled
+callables; they know nothing about drillstrings.  The contract of the callables:
+
+``rhs(t, u, args, out)``
+    writes f(t, u) into ``out``.
+``switch(t, u, args, g)``
+    writes the *switching functions* g_k(t, u) into ``g``.  The right-hand side must be
+    smooth wherever no g_k changes sign; a sign change marks a non-smooth point
+    (contact onset, force clipping).  After every step the kernel checks the signs and,
+    if one changed, locates the earliest crossing on the cubic Hermite interpolant of
+    the step and restarts the step there, so the method keeps its order across the
+    non-smooth point.
+``guard(t, u, args)``
+    returns -1 when the state is admissible, else the index (>= 0) of the offending
+    component group (the caller decodes it, e.g. "disc 1 radius").
+``wprep(t, u, hg, args, work) -> bool`` and ``wsolve(work, r, out, args)``
+    (Rosenbrock-W only) prepare and apply the solve ``(I - hg W) out = r`` with any
+    approximation W of the Jacobian ∂f/∂u; ``work`` is scratch space owned by the caller.
+
+Output: samples of the state at ``t0 + k*dt_out`` for k = 1..n_out (the kernels land
+exactly on those times).  Statistics in ``stats``: [accepted steps, rejected steps,
+rhs evaluations, located events, last step size, time reached].
+
+Status codes: 0 ok, 1 non-finite state, 2 guard violated, 3 step budget exhausted,
+4 step size underflow.
+"""
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from .tableaus import DP5_A, DP5_C, DP5_E, ROS_A, ROS_C, ROS_CC, ROS_E, ROS_GAMMA, ROS_M
+
+OK, NONFINITE, GUARD, MAXSTEPS, UNDERFLOW = 0, 1, 2, 3, 4
+ST_ACCEPTED, ST_REJECTED, ST_RHS, ST_EVENTS, ST_H, ST_T = 0, 1, 2, 3, 4, 5
+
+# constants baked into the kernels
+_A21 = DP5_A[1, 0]
+_A31, _A32 = DP5_A[2, 0], DP5_A[2, 1]
+_A41, _A42, _A43 = DP5_A[3, 0], DP5_A[3, 1], DP5_A[3, 2]
+_A51, _A52, _A53, _A54 = DP5_A[4, 0], DP5_A[4, 1], DP5_A[4, 2], DP5_A[4, 3]
+_A61, _A62, _A63, _A64, _A65 = DP5_A[5, 0], DP5_A[5, 1], DP5_A[5, 2], DP5_A[5, 3], DP5_A[5, 4]
+_A71, _A73, _A74, _A75, _A76 = DP5_A[6, 0], DP5_A[6, 2], DP5_A[6, 3], DP5_A[6, 4], DP5_A[6, 5]
+_C2, _C3, _C4, _C5 = DP5_C[1], DP5_C[2], DP5_C[3], DP5_C[4]
+_E1, _E3, _E4, _E5, _E6, _E7 = DP5_E[0], DP5_E[2], DP5_E[3], DP5_E[4], DP5_E[5], DP5_E[6]
+
+_RG = ROS_GAMMA
+_RA21 = ROS_A[1, 0]
+_RA31, _RA32 = ROS_A[2, 0], ROS_A[2, 1]
+_RA41, _RA42, _RA43 = ROS_A[3, 0], ROS_A[3, 1], ROS_A[3, 2]
+_RC2, _RC3, _RC4 = ROS_C[1], ROS_C[2], ROS_C[3]
+_RCC21 = ROS_CC[1, 0]
+_RCC31, _RCC32 = ROS_CC[2, 0], ROS_CC[2, 1]
+_RCC41, _RCC42, _RCC43 = ROS_CC[3, 0], ROS_CC[3, 1], ROS_CC[3, 2]
+_RM1, _RM2, _RM3, _RM4 = ROS_M[0], ROS_M[1], ROS_M[2], ROS_M[3]
+_RE1, _RE2, _RE3, _RE4 = ROS_E[0], ROS_E[1], ROS_E[2], ROS_E[3]
+
+_THETA_EPS = 1e-9      # crossings closer than this (fraction of the step) to an end are not split
+_MAX_SPLITS = 16       # located events per fixed step at most
+
+
+# ----------------------------------------------------------------------------- helpers
+@njit(cache=True)
+def _hermite(u0, f0, u1, f1, h, th, out):
+    """Cubic Hermite interpolant of the step at fraction ``th`` (4th-order accurate)."""
+    th2 = th * th
+    th3 = th2 * th
+    h00 = 2.0 * th3 - 3.0 * th2 + 1.0
+    h10 = th3 - 2.0 * th2 + th
+    h01 = -2.0 * th3 + 3.0 * th2
+    h11 = th3 - th2
+    for i in range(u0.size):
+        out[i] = h00 * u0[i] + h10 * h * f0[i] + h01 * u1[i] + h11 * h * f1[i]
+
+
+@njit(cache=True)
+def _locate(switch, args, t, h, u0, f0, u1, f1, g0, g1, ui, gi):
+    """Earliest sign change of any switching function inside the step.
+
+    Returns (theta, k): the crossing as a fraction of the step and the index of the
+    switching function, or (-1.0, -1) when no function changes sign.  Illinois
+    (modified regula falsi) on the Hermite interpolant, to |Δθ| < 1e-12.
+    """
+    best = 2.0
+    kbest = -1
+    for k in range(g0.size):
+        if g0[k] * g1[k] < 0.0:
+            a, b = 0.0, 1.0
+            fa, fb = g0[k], g1[k]
+            side = 0
+            c = 0.5
+            for _ in range(80):
+                c = (a * fb - b * fa) / (fb - fa)
+                _hermite(u0, f0, u1, f1, h, c, ui)
+                switch(t + c * h, ui, args, gi)
+                fc = gi[k]
+                if fc * fb > 0.0:
+                    b, fb = c, fc
+                    if side == -1:
+                        fa *= 0.5
+                    side = -1
+                elif fc * fa > 0.0:
+                    a, fa = c, fc
+                    if side == 1:
+                        fb *= 0.5
+                    side = 1
+                else:
+                    break
+                if b - a < 1e-12:
+                    break
+            if c < best:
+                best = c
+                kbest = k
+    if kbest < 0:
+        return -1.0, -1
+    return best, kbest
+
+
+@njit(cache=True)
+def _all_finite(u):
+    for i in range(u.size):
+        if not np.isfinite(u[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _err_norm(e, u0, u1, rtol, atol):
+    s = 0.0
+    n = e.size
+    for i in range(n):
+        sc = atol[i] + rtol * max(abs(u0[i]), abs(u1[i]))
+        r = e[i] / sc
+        s += r * r
+    return np.sqrt(s / n)
+
+
+@njit(cache=True)
+def _force_sign(g0, g1, k, gprev_k):
+    """After landing on crossing k, record the post-crossing side for function k."""
+    for j in range(g0.size):
+        g0[j] = g1[j]
+    mag = max(abs(g1[k]), 1e-300)
+    g0[k] = -mag if gprev_k > 0.0 else mag
+
+
+# ----------------------------------------------------------------------------- RK4
+@njit(cache=True)
+def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
+    n = u.size
+    for i in range(n):
+        tmp[i] = u[i] + 0.5 * h * f0[i]
+    rhs(t + 0.5 * h, tmp, args, k2)
+    for i in range(n):
+        tmp[i] = u[i] + 0.5 * h * k2[i]
+    rhs(t + 0.5 * h, tmp, args, k3)
+    for i in range(n):
+        tmp[i] = u[i] + h * k3[i]
+    rhs(t + h, tmp, args, k4)
+    for i in range(n):
+        out[i] = u[i] + h / 6.0 * (f0[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+
+
+@njit(cache=True)
+def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, out_u, stats):
+    """Classical fixed-step RK4 (order 4) with located switching events.
+
+    Takes ``n_out*stride`` steps of size ``h`` from ``t0``; stores every ``stride``-th
+    state.  ``u`` holds the initial state on entry and the final state on exit.
+    """
+    n = u.size
+    f0 = np.empty(n)
+    f1 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    tmp = np.empty(n)
+    un = np.empty(n)
+    ui = np.empty(n)
+    g0 = np.empty(n_switch)
+    g1 = np.empty(n_switch)
+    gi = np.empty(n_switch)
+    rhs(t0, u, args, f0)
+    switch(t0, u, args, g0)
+    nrhs = 1
+    t = t0
+    for k in range(n_out):
+        for s in range(stride):
+            tg = t0 + (k * stride + s + 1) * h
+            nsplit = 0
+            while True:
+                hh = tg - t
+                _rk4_step(rhs, args, t, u, f0, hh, k2, k3, k4, tmp, un)
+                rhs(t + hh, un, args, f1)
+                switch(t + hh, un, args, g1)
+                nrhs += 4
+                th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
+                if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS and nsplit < _MAX_SPLITS:
+                    hs = th * hh
+                    _rk4_step(rhs, args, t, u, f0, hs, k2, k3, k4, tmp, un)
+                    rhs(t + hs, un, args, f1)
+                    switch(t + hs, un, args, g1)
+                    nrhs += 4
+                    gprev = g0[kk]
+                    _force_sign(g0, g1, kk, gprev)
+                    t = t + hs
+                    for i in range(n):
+                        u[i] = un[i]
+                        f0[i] = f1[i]
+                    nsplit += 1
+                    stats[ST_EVENTS] += 1
+                    continue
+                if kk >= 0:
+                    _force_sign(g0, g1, kk, g0[kk])
+                else:
+                    for j in range(n_switch):
+                        g0[j] = g1[j]
+                t = tg
+                for i in range(n):
+                    u[i] = un[i]
+                    f0[i] = f1[i]
+                break
+            stats[ST_ACCEPTED] += 1
+            if not _all_finite(u):
+                stats[ST_RHS] += nrhs
+                stats[ST_T] = t
+                return NONFINITE, k
+            if guard(t, u, args) >= 0:
+                stats[ST_RHS] += nrhs
+                stats[ST_T] = t
+                return GUARD, k
+        out_t[k] = t
+        for i in range(n):
+            out_u[k, i] = u[i]
+    stats[ST_RHS] += nrhs
+    stats[ST_H] = h
+    stats[ST_T] = t
+    return OK, n_out
+
+
+# ----------------------------------------------------------------------------- DOPRI5
+@njit(cache=True)
+def _dp5_step(rhs, args, t, u, f0, h, k2, k3, k4, k5, k6, k7, tmp, out, err):
+    n = u.size
+    for i in range(n):
+        tmp[i] = u[i] + h * _A21 * f0[i]
+    rhs(t + _C2 * h, tmp, args, k2)
+    for i in range(n):
+        tmp[i] = u[i] + h * (_A31 * f0[i] + _A32 * k2[i])
+    rhs(t + _C3 * h, tmp, args, k3)
+    for i in range(n):
+        tmp[i] = u[i] + h * (_A41 * f0[i] + _A42 * k2[i] + _A43 * k3[i])
+    rhs(t + _C4 * h, tmp, args, k4)
+    for i in range(n):
+        tmp[i] = u[i] + h * (_A51 * f0[i] + _A52 * k2[i] + _A53 * k3[i] + _A54 * k4[i])
+    rhs(t + _C5 * h, tmp, args, k5)
+    for i in range(n):
+        tmp[i] = u[i] + h * (_A61 * f0[i] + _A62 * k2[i] + _A63 * k3[i] + _A64 * k4[i] + _A65 * k5[i])
+    rhs(t + h, tmp, args, k6)
+    for i in range(n):
+        out[i] = u[i] + h * (_A71 * f0[i] + _A73 * k3[i] + _A74 * k4[i] + _A75 * k5[i] + _A76 * k6[i])
+    rhs(t + h, out, args, k7)
+    for i in range(n):
+        err[i] = h * (_E1 * f0[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
+
+
+@njit(cache=True)
+def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, atol, h0, hmax,
+               max_steps, out_t, out_u, stats):
+    """Dormand-Prince 5(4) with step-size control (order 5, embedded 4, FSAL)."""
+    n = u.size
+    f0 = np.empty(n)
+    k2 = np.empty(n)
+    k3 = np.empty(n)
+    k4 = np.empty(n)
+    k5 = np.empty(n)
+    k6 = np.empty(n)
+    k7 = np.empty(n)
+    tmp = np.empty(n)
+    un = np.empty(n)
+    err = np.empty(n)
+    ui = np.empty(n)
+    g0 = np.empty(n_switch)
+    g1 = np.empty(n_switch)
+    gi = np.empty(n_switch)
+    rhs(t0, u, args, f0)
+    switch(t0, u, args, g0)
+    nrhs = 1
+    t = t0
+    h = min(h0, hmax)
+    k = 0
+    nsteps = 0
+    while k < n_out:
+        if nsteps >= max_steps:
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return MAXSTEPS, k
+        t_next = t0 + (k + 1) * dt_out
+        hh = h
+        landing = False
+        if t + hh >= t_next - 1e-12 * dt_out:
+            hh = t_next - t
+            landing = True
+        _dp5_step(rhs, args, t, u, f0, hh, k2, k3, k4, k5, k6, k7, tmp, un, err)
+        nrhs += 6
+        nsteps += 1
+        en = _err_norm(err, u, un, rtol, atol)
+        if not (en <= 1.0):
+            stats[ST_REJECTED] += 1
+            if not np.isfinite(en):
+                h = hh * 0.2
+            else:
+                h = hh * max(0.2, 0.9 * en ** -0.2)
+            if h < 1e-14 * max(1.0, abs(t)):
+                stats[ST_RHS] += nrhs
+                stats[ST_T] = t
+                return UNDERFLOW, k
+            continue
+        switch(t + hh, un, args, g1)
+        th, kk = _locate(switch, args, t, hh, u, f0, un, k7, g0, g1, ui, gi)
+        if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
+            hh = th * hh
+            landing = False
+            _dp5_step(rhs, args, t, u, f0, hh, k2, k3, k4, k5, k6, k7, tmp, un, err)
+            nrhs += 6
+            switch(t + hh, un, args, g1)
+            _force_sign(g0, g1, kk, g0[kk])
+            stats[ST_EVENTS] += 1
+        elif kk >= 0:
+            _force_sign(g0, g1, kk, g0[kk])
+        else:
+            for j in range(n_switch):
+                g0[j] = g1[j]
+        fac = 5.0 if en < 1e-10 else min(5.0, max(0.2, 0.9 * en ** -0.2))
+        hnew = min(hh * fac, hmax)
+        h = max(h, hnew) if landing else hnew
+        h = min(h, hmax)
+        t = t_next if landing else t + hh
+        for i in range(n):
+            u[i] = un[i]
+            f0[i] = k7[i]
+        stats[ST_ACCEPTED] += 1
+        if not _all_finite(u):
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return NONFINITE, k
+        if guard(t, u, args) >= 0:
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return GUARD, k
+        if landing:
+            out_t[k] = t
+            for i in range(n):
+                out_u[k, i] = u[i]
+            k += 1
+    stats[ST_RHS] += nrhs
+    stats[ST_H] = h
+    stats[ST_T] = t
+    return OK, n_out
+
+
+# ----------------------------------------------------------------------------- ROS34PW2
+@njit(cache=True)
+def _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, h, U1, U2, U3, U4, tmp, fs, r, out, err):
+    """One ROS34PW2 step in transformed form; returns False if the W-solve failed."""
+    n = u.size
+    hg = h * _RG
+    if not wprep(t, u, hg, args, work):
+        return False
+    for i in range(n):
+        r[i] = hg * f0[i]
+    wsolve(work, r, U1, args)
+    for i in range(n):
+        tmp[i] = u[i] + _RA21 * U1[i]
+    rhs(t + _RC2 * h, tmp, args, fs)
+    for i in range(n):
+        r[i] = hg * fs[i] + _RG * (_RCC21 * U1[i])
+    wsolve(work, r, U2, args)
+    for i in range(n):
+        tmp[i] = u[i] + _RA31 * U1[i] + _RA32 * U2[i]
+    rhs(t + _RC3 * h, tmp, args, fs)
+    for i in range(n):
+        r[i] = hg * fs[i] + _RG * (_RCC31 * U1[i] + _RCC32 * U2[i])
+    wsolve(work, r, U3, args)
+    for i in range(n):
+        tmp[i] = u[i] + _RA41 * U1[i] + _RA42 * U2[i] + _RA43 * U3[i]
+    rhs(t + _RC4 * h, tmp, args, fs)
+    for i in range(n):
+        r[i] = hg * fs[i] + _RG * (_RCC41 * U1[i] + _RCC42 * U2[i] + _RCC43 * U3[i])
+    wsolve(work, r, U4, args)
+    for i in range(n):
+        out[i] = u[i] + _RM1 * U1[i] + _RM2 * U2[i] + _RM3 * U3[i] + _RM4 * U4[i]
+        r[i] = _RE1 * U1[i] + _RE2 * U2[i] + _RE3 * U3[i] + _RE4 * U4[i]
+    # Shampine's filter: the raw estimate of the embedded solution is not L-stable
+    # (R̂(∞) ≈ 0.48), so stiff components would dominate it; (I - hγW)⁻¹ removes them.
+    wsolve(work, r, err, args)
+    return True
+
+
+@njit(cache=True)
+def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_out, n_out, rtol, atol,
+             h0, hmax, max_steps, out_t, out_u, stats):
+    """Rosenbrock-W ROS34PW2 with step-size control (order 3, embedded 2, L-stable).
+
+    Linearly implicit: each step prepares one W-operator and applies it four times; the
+    order does not depend on how well W approximates the Jacobian, stability does.
+    """
+    n = u.size
+    f0 = np.empty(n)
+    f1 = np.empty(n)
+    U1 = np.empty(n)
+    U2 = np.empty(n)
+    U3 = np.empty(n)
+    U4 = np.empty(n)
+    tmp = np.empty(n)
+    fs = np.empty(n)
+    r = np.empty(n)
+    un = np.empty(n)
+    err = np.empty(n)
+    ui = np.empty(n)
+    g0 = np.empty(n_switch)
+    g1 = np.empty(n_switch)
+    gi = np.empty(n_switch)
+    rhs(t0, u, args, f0)
+    switch(t0, u, args, g0)
+    nrhs = 1
+    t = t0
+    h = min(h0, hmax)
+    k = 0
+    nsteps = 0
+    while k < n_out:
+        if nsteps >= max_steps:
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return MAXSTEPS, k
+        t_next = t0 + (k + 1) * dt_out
+        hh = h
+        landing = False
+        if t + hh >= t_next - 1e-12 * dt_out:
+            hh = t_next - t
+            landing = True
+        ok = _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, hh, U1, U2, U3, U4, tmp, fs, r, un, err)
+        nrhs += 3
+        nsteps += 1
+        en = _err_norm(err, u, un, rtol, atol) if ok else np.inf
+        if not (en <= 1.0):
+            stats[ST_REJECTED] += 1
+            if not np.isfinite(en):
+                h = hh * 0.2
+            else:
+                h = hh * max(0.2, 0.9 * en ** (-1.0 / 3.0))
+            if h < 1e-14 * max(1.0, abs(t)):
+                stats[ST_RHS] += nrhs
+                stats[ST_T] = t
+                return UNDERFLOW, k
+            continue
+        rhs(t + hh, un, args, f1)
+        switch(t + hh, un, args, g1)
+        nrhs += 1
+        th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
+        if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
+            hh = th * hh
+            landing = False
+            _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, hh, U1, U2, U3, U4, tmp, fs, r, un, err)
+            rhs(t + hh, un, args, f1)
+            switch(t + hh, un, args, g1)
+            nrhs += 4
+            _force_sign(g0, g1, kk, g0[kk])
+            stats[ST_EVENTS] += 1
+        elif kk >= 0:
+            _force_sign(g0, g1, kk, g0[kk])
+        else:
+            for j in range(n_switch):
+                g0[j] = g1[j]
+        fac = 4.0 if en < 1e-12 else min(4.0, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
+        hnew = min(hh * fac, hmax)
+        h = max(h, hnew) if landing else hnew
+        h = min(h, hmax)
+        t = t_next if landing else t + hh
+        for i in range(n):
+            u[i] = un[i]
+            f0[i] = f1[i]
+        stats[ST_ACCEPTED] += 1
+        if not _all_finite(u):
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return NONFINITE, k
+        if guard(t, u, args) >= 0:
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return GUARD, k
+        if landing:
+            out_t[k] = t
+            for i in range(n):
+                out_u[k, i] = u[i]
+            k += 1
+    stats[ST_RHS] += nrhs
+    stats[ST_H] = h
+    stats[ST_T] = t
+    return OK, n_out

@@ -1,0 +1,171 @@
+"""Python face of the integrators: a problem, solver options, a trajectory.
+
+A :class:`Problem` bundles compiled callables (see :mod:`drillwhirl.integrate.kernels`
+for their contract) with their argument tuple; :class:`SolverOptions` is a value
+separate from the model; :func:`solve` returns a :class:`Trajectory` of samples taken at
+a fixed rate.  Nothing here knows what the state means.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from ..errors import InputError
+from . import kernels
+from .tableaus import METHOD_ORDER
+
+METHODS = tuple(METHOD_ORDER)
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A compiled first-order system du/dt = f(t, u).
+
+    Attributes
+    ----------
+    rhs, switch, guard : numba dispatchers
+        See the kernel contract.
+    args : tuple
+        Passed unchanged to every callable.
+    n_switch : int
+        Number of switching functions.
+    scale : ndarray
+        Typical magnitude of each state component; absolute tolerance is
+        ``atol * scale``.
+    wprep, wsolve : numba dispatchers, optional
+        W-operator for the Rosenbrock-W method.
+    work : ndarray, optional
+        Scratch space for ``wprep``/``wsolve``.
+    """
+
+    rhs: Callable
+    switch: Callable
+    guard: Callable
+    args: tuple
+    n_switch: int
+    scale: np.ndarray
+    wprep: Callable | None = None
+    wsolve: Callable | None = None
+    work: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class SolverOptions:
+    """How to integrate (independent of the model).
+
+    Attributes
+    ----------
+    method : {'rosw3', 'rk4', 'dopri5'}
+        ``rosw3``: adaptive Rosenbrock-W ROS34PW2, order 3, L-stable (default: it
+        treats the contact and friction stiffness implicitly).  ``rk4``: classical
+        fixed step, order 4.  ``dopri5``: adaptive Dormand-Prince 5(4), order 5.
+    dt : float, optional
+        Step of ``rk4`` (s); initial step of the adaptive methods.
+    rtol : float
+        Relative tolerance of the adaptive methods.
+    atol : float
+        Absolute tolerance in units of the problem's state scale.
+    h_max : float, optional
+        Largest step of the adaptive methods (s); default: the output interval.
+    max_steps : int
+        Step budget per call.
+    """
+
+    method: str = "rosw3"
+    dt: float | None = None
+    rtol: float = 1e-6
+    atol: float = 1e-6
+    h_max: float | None = None
+    max_steps: int = 2_000_000_000
+
+    def __post_init__(self):
+        if self.method not in METHODS:
+            raise InputError("run.method", self.method, f"one of {', '.join(METHODS)}")
+        if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
+            raise InputError("run.dt", self.dt, "a time step > 0 s")
+        if not (math.isfinite(self.rtol) and 0 < self.rtol < 1):
+            raise InputError("run.rtol", self.rtol, "a relative tolerance in (0, 1)")
+        if not (math.isfinite(self.atol) and self.atol > 0):
+            raise InputError("run.atol", self.atol, "an absolute tolerance > 0 (in state-scale units)")
+        if self.h_max is not None and not (math.isfinite(self.h_max) and self.h_max > 0):
+            raise InputError("run.h_max", self.h_max, "a maximum step > 0 s")
+
+    @property
+    def order(self) -> int:
+        return METHOD_ORDER[self.method]
+
+
+@dataclass
+class Trajectory:
+    """Samples of one integration: ``u[k]`` is the state at ``t[k]``.
+
+    ``status`` is 0 on success, else a kernel status code; ``n_done`` counts the samples
+    that were written; ``stats`` holds accepted/rejected steps, rhs evaluations and
+    located events.
+    """
+
+    t: np.ndarray
+    u: np.ndarray
+    status: int
+    n_done: int
+    stats: dict = field(default_factory=dict)
+    final: np.ndarray | None = None
+
+
+STATUS_TEXT = {
+    kernels.OK: "ok",
+    kernels.NONFINITE: "non-finite state",
+    kernels.GUARD: "state left its admissible region",
+    kernels.MAXSTEPS: "step budget exhausted",
+    kernels.UNDERFLOW: "step size underflow",
+}
+
+
+def n_samples(duration: float, samples_per_s: float) -> tuple[int, float]:
+    """Number of output samples in ``duration`` and the exact output interval."""
+    n = max(1, int(round(duration * samples_per_s)))
+    return n, duration / n
+
+
+def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_per_s: float,
+          options: SolverOptions) -> Trajectory:
+    """Integrate ``problem`` from ``(t0, u0)`` over ``duration`` seconds.
+
+    Samples are taken every ``duration/n`` seconds, n = round(duration*samples_per_s),
+    excluding t0 and including the end.  For ``rk4`` the step is the largest step not
+    above ``options.dt`` that divides the output interval.
+    """
+    n_out, dt_out = n_samples(duration, samples_per_s)
+    u = np.array(u0, dtype=np.float64, copy=True)
+    out_t = np.empty(n_out)
+    out_u = np.empty((n_out, u.size))
+    st = np.zeros(6)
+    atol = options.atol * np.asarray(problem.scale, dtype=np.float64)
+    if options.method == "rk4":
+        if options.dt is None:
+            raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
+        stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+        h = dt_out / stride
+        status, done = kernels.run_rk4(problem.rhs, problem.switch, problem.guard, problem.args,
+                                       problem.n_switch, float(t0), u, h, stride, n_out, out_t, out_u, st)
+    else:
+        hmax = options.h_max if options.h_max is not None else dt_out
+        h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
+        if options.method == "dopri5":
+            status, done = kernels.run_dopri5(problem.rhs, problem.switch, problem.guard, problem.args,
+                                              problem.n_switch, float(t0), u, dt_out, n_out, options.rtol,
+                                              atol, h0, hmax, options.max_steps, out_t, out_u, st)
+        else:
+            if problem.wprep is None:
+                raise InputError("run.method", "rosw3", "this problem provides no W-operator; use rk4 or dopri5")
+            status, done = kernels.run_rosw(problem.rhs, problem.wprep, problem.wsolve, problem.switch,
+                                            problem.guard, problem.args, problem.work, problem.n_switch,
+                                            float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
+                                            options.max_steps, out_t, out_u, st)
+    stats = {"accepted_steps": int(st[0]), "rejected_steps": int(st[1]), "rhs_evaluations": int(st[2]),
+             "located_events": int(st[3]), "last_step_s": float(st[4]), "t_reached_s": float(st[5])}
+    return Trajectory(t=out_t[:done], u=out_u[:done], status=int(status), n_done=int(done), stats=stats,
+                      final=u)

@@ -1,0 +1,60 @@
+"""Butcher / Rosenbrock tableaus used by the integrators.
+
+Each tableau is stored as plain floats so that the compiled kernels can bake them in as
+constants.  The Rosenbrock-W tableau is transformed once, here, into the form that needs
+no Jacobian-vector products (Hairer & Wanner, *Solving ODEs II*, IV.7, Eq. 7.25):
+
+.. math::
+
+   \\Big(\\tfrac{1}{h\\gamma} I - W\\Big) U_i = f\\big(t + c_i h,\\; y_0 + \\textstyle\\sum_{j<i} a'_{ij} U_j\\big)
+       + \\tfrac{1}{h} \\textstyle\\sum_{j<i} c'_{ij} U_j ,\\qquad
+   y_1 = y_0 + \\textstyle\\sum_i m_i U_i ,
+
+with :math:`a' = A\\Gamma^{-1}`, :math:`c' = \\mathrm{diag}(\\gamma^{-1}) - \\Gamma^{-1}`,
+:math:`m = b\\Gamma^{-1}` and the embedded :math:`\\hat m = \\hat b\\Gamma^{-1}`.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# --- Dormand & Prince 5(4) (FSAL, 7 stages) -------------------------------------------
+DP5_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
+DP5_A = np.zeros((7, 7))
+DP5_A[1, 0] = 1 / 5
+DP5_A[2, :2] = [3 / 40, 9 / 40]
+DP5_A[3, :3] = [44 / 45, -56 / 15, 32 / 9]
+DP5_A[4, :4] = [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729]
+DP5_A[5, :5] = [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656]
+DP5_A[6, :6] = [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84]
+DP5_B = DP5_A[6].copy()
+DP5_BHAT = np.array([5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40])
+DP5_E = DP5_B - DP5_BHAT
+
+# --- ROS34PW2 (Rang & Angermann 2005): Rosenbrock-W, order 3, embedded order 2, -------
+# --- 4 stages, stiffly accurate, L-stable; the order holds for any W ≈ ∂f/∂y. ---------
+ROS_GAMMA = 4.3586652150845900e-01
+_A = np.zeros((4, 4))
+_A[1, 0] = 8.7173304301691801e-01
+_A[2, 0] = 8.4457060015369423e-01
+_A[2, 1] = -1.1299064236397981e-01
+_A[3, 2] = 1.0
+_G = np.zeros((4, 4))
+_G[1, 0] = -8.7173304301691801e-01
+_G[2, 0] = -9.0338057013044082e-01
+_G[2, 1] = 5.4180672388095326e-02
+_G[3, 0] = 2.4212380706095346e-01
+_G[3, 1] = -1.2232505839045147e00
+_G[3, 2] = 5.4526025533510214e-01
+_B = np.array([2.4212380706095346e-01, -1.2232505839045147e00, 1.5452602553351023e00, 4.3586652150845900e-01])
+_BHAT = np.array([3.7810903145819369e-01, -9.6042292212423178e-02, 5.0000000000000000e-01, 2.1793326075422950e-01])
+
+_Gamma = _G + ROS_GAMMA * np.eye(4)
+_Ginv = np.linalg.inv(_Gamma)
+ROS_C = _A.sum(axis=1)                      # stage times c_i
+ROS_A = _A @ _Ginv                          # a'_{ij}
+ROS_CC = np.diag(1.0 / np.diag(_Gamma)) - _Ginv  # c'_{ij} (strictly lower)
+ROS_M = _B @ _Ginv                          # m_i
+ROS_E = (_B - _BHAT) @ _Ginv                # error weights m_i - m̂_i
+
+METHOD_ORDER = {"rk4": 4, "dopri5": 5, "rosw3": 3}
+"""Declared (global) order of each method; tested in ``tests/test_integrate.py``."""
