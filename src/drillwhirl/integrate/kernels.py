@@ -15,9 +15,11 @@ callables; they know nothing about drillstrings.  The contract of the callables:
 ``guard(t, u, args)``
     returns -1 when the state is admissible, else the index (>= 0) of the offending
     component group (the caller decodes it, e.g. "disc 1 radius").
-``wprep(t, u, hg, args, work) -> bool`` and ``wsolve(work, r, out, args)``
-    (Rosenbrock-W only) prepare and apply the solve ``(I - hg W) out = r`` with any
-    approximation W of the Jacobian ∂f/∂u; ``work`` is scratch space owned by the caller.
+``wprep(t, u, f, hg, args, work, dfdt) -> bool`` and ``wsolve(work, r, out, args)``
+    (Rosenbrock methods only) prepare and apply the solve ``(I - hg W) out = r`` with W
+    the Jacobian ∂f/∂u (any approximation for the W-method ``rosw3``; exact for
+    ``rodas5``), and write the explicit time derivative ∂f/∂t into ``dfdt``; ``f`` is
+    f(t, u); ``work`` is scratch space owned by the caller.
 
 Output: samples of the state at ``t0 + k*dt_out`` for k = 1..n_out (the kernels land
 exactly on those times).  Statistics in ``stats``: [accepted steps, rejected steps,
@@ -31,7 +33,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .tableaus import DP5_A, DP5_C, DP5_E, ROS_A, ROS_C, ROS_CC, ROS_E, ROS_GAMMA, ROS_M
+from .tableaus import DP5_A, DP5_C, DP5_E
 
 OK, NONFINITE, GUARD, MAXSTEPS, UNDERFLOW = 0, 1, 2, 3, 4
 ST_ACCEPTED, ST_REJECTED, ST_RHS, ST_EVENTS, ST_H, ST_T = 0, 1, 2, 3, 4, 5
@@ -45,17 +47,6 @@ _A61, _A62, _A63, _A64, _A65 = DP5_A[5, 0], DP5_A[5, 1], DP5_A[5, 2], DP5_A[5, 3
 _A71, _A73, _A74, _A75, _A76 = DP5_A[6, 0], DP5_A[6, 2], DP5_A[6, 3], DP5_A[6, 4], DP5_A[6, 5]
 _C2, _C3, _C4, _C5 = DP5_C[1], DP5_C[2], DP5_C[3], DP5_C[4]
 _E1, _E3, _E4, _E5, _E6, _E7 = DP5_E[0], DP5_E[2], DP5_E[3], DP5_E[4], DP5_E[5], DP5_E[6]
-
-_RG = ROS_GAMMA
-_RA21 = ROS_A[1, 0]
-_RA31, _RA32 = ROS_A[2, 0], ROS_A[2, 1]
-_RA41, _RA42, _RA43 = ROS_A[3, 0], ROS_A[3, 1], ROS_A[3, 2]
-_RC2, _RC3, _RC4 = ROS_C[1], ROS_C[2], ROS_C[3]
-_RCC21 = ROS_CC[1, 0]
-_RCC31, _RCC32 = ROS_CC[2, 0], ROS_CC[2, 1]
-_RCC41, _RCC42, _RCC43 = ROS_CC[3, 0], ROS_CC[3, 1], ROS_CC[3, 2]
-_RM1, _RM2, _RM3, _RM4 = ROS_M[0], ROS_M[1], ROS_M[2], ROS_M[3]
-_RE1, _RE2, _RE3, _RE4 = ROS_E[0], ROS_E[1], ROS_E[2], ROS_E[3]
 
 _THETA_EPS = 1e-9      # crossings closer than this (fraction of the step) to an end are not split
 _MAX_SPLITS = 16       # located events per fixed step at most
@@ -147,7 +138,7 @@ def _force_sign(g0, g1, k, gprev_k):
 
 
 # ----------------------------------------------------------------------------- RK4
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract"})
 def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
     n = u.size
     for i in range(n):
@@ -196,7 +187,14 @@ def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, 
                 rhs(t + hh, un, args, f1)
                 switch(t + hh, un, args, g1)
                 nrhs += 4
-                th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
+                changed = False
+                for j in range(n_switch):
+                    if g0[j] * g1[j] < 0.0:
+                        changed = True
+                if changed:
+                    th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
+                else:
+                    th, kk = -1.0, -1
                 if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS and nsplit < _MAX_SPLITS:
                     hs = th * hh
                     _rk4_step(rhs, args, t, u, f0, hs, k2, k3, k4, tmp, un)
@@ -223,14 +221,14 @@ def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, 
                     f0[i] = f1[i]
                 break
             stats[ST_ACCEPTED] += 1
-            if not _all_finite(u):
-                stats[ST_RHS] += nrhs
-                stats[ST_T] = t
-                return NONFINITE, k
-            if guard(t, u, args) >= 0:
-                stats[ST_RHS] += nrhs
-                stats[ST_T] = t
-                return GUARD, k
+        if not _all_finite(u):
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return NONFINITE, k
+        if guard(t, u, args) >= 0:
+            stats[ST_RHS] += nrhs
+            stats[ST_T] = t
+            return GUARD, k
         out_t[k] = t
         for i in range(n):
             out_u[k, i] = u[i]
@@ -361,62 +359,72 @@ def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, a
     return OK, n_out
 
 
-# ----------------------------------------------------------------------------- ROS34PW2
+# ----------------------------------------------------------------------------- Rosenbrock
 @njit(cache=True)
-def _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, h, U1, U2, U3, U4, tmp, fs, r, out, err):
-    """One ROS34PW2 step in transformed form; returns False if the W-solve failed."""
+def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, dfdt, out, err):
+    """One Rosenbrock(-W) step in transformed form (see :mod:`.tableaus`):
+    (I − hγW) U_i = hγ [f(t + c_i h, u + Σ a_ij U_j) + Σ C_ij U_j / h + h d_i ∂f/∂t].
+    Returns False if the W-operator could not be prepared (singular)."""
+    A, C, M, E, CS, D, gam, q = tab
     n = u.size
-    hg = h * _RG
-    if not wprep(t, u, hg, args, work):
+    ns = M.size
+    hg = h * gam
+    if not wprep(t, u, f0, hg, args, work, dfdt):
         return False
-    for i in range(n):
-        r[i] = hg * f0[i]
-    wsolve(work, r, U1, args)
-    for i in range(n):
-        tmp[i] = u[i] + _RA21 * U1[i]
-    rhs(t + _RC2 * h, tmp, args, fs)
-    for i in range(n):
-        r[i] = hg * fs[i] + _RG * (_RCC21 * U1[i])
-    wsolve(work, r, U2, args)
-    for i in range(n):
-        tmp[i] = u[i] + _RA31 * U1[i] + _RA32 * U2[i]
-    rhs(t + _RC3 * h, tmp, args, fs)
-    for i in range(n):
-        r[i] = hg * fs[i] + _RG * (_RCC31 * U1[i] + _RCC32 * U2[i])
-    wsolve(work, r, U3, args)
-    for i in range(n):
-        tmp[i] = u[i] + _RA41 * U1[i] + _RA42 * U2[i] + _RA43 * U3[i]
-    rhs(t + _RC4 * h, tmp, args, fs)
-    for i in range(n):
-        r[i] = hg * fs[i] + _RG * (_RCC41 * U1[i] + _RCC42 * U2[i] + _RCC43 * U3[i])
-    wsolve(work, r, U4, args)
-    for i in range(n):
-        out[i] = u[i] + _RM1 * U1[i] + _RM2 * U2[i] + _RM3 * U3[i] + _RM4 * U4[i]
-        r[i] = _RE1 * U1[i] + _RE2 * U2[i] + _RE3 * U3[i] + _RE4 * U4[i]
-    # Shampine's filter: the raw estimate of the embedded solution is not L-stable
-    # (R̂(∞) ≈ 0.48), so stiff components would dominate it; (I - hγW)⁻¹ removes them.
-    wsolve(work, r, err, args)
+    for i in range(ns):
+        if i == 0:
+            for k in range(n):
+                r[k] = f0[k] + h * D[0] * dfdt[k]
+        else:
+            for k in range(n):
+                tmp[k] = u[k]
+            for j in range(i):
+                a = A[i, j]
+                if a != 0.0:
+                    for k in range(n):
+                        tmp[k] += a * Us[j, k]
+            rhs(t + CS[i] * h, tmp, args, fs)
+            for k in range(n):
+                r[k] = fs[k] + h * D[i] * dfdt[k]
+            for j in range(i):
+                c = C[i, j] / h
+                if c != 0.0:
+                    for k in range(n):
+                        r[k] += c * Us[j, k]
+        for k in range(n):
+            r[k] *= hg
+        wsolve(work, r, Us[i], args)
+    for k in range(n):
+        o = u[k]
+        e = 0.0
+        for i in range(ns):
+            o += M[i] * Us[i, k]
+            e += E[i] * Us[i, k]
+        out[k] = o
+        err[k] = e
     return True
 
 
 @njit(cache=True)
-def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_out, n_out, rtol, atol,
-             h0, hmax, max_steps, out_t, out_u, stats):
-    """Rosenbrock-W ROS34PW2 with step-size control (order 3, embedded 2, L-stable).
+def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch, t0, u, dt_out, n_out, rtol,
+                   atol, h0, hmax, max_steps, out_t, out_u, stats):
+    """Adaptive linearly implicit Rosenbrock(-W) integration with tableau ``tab``.
 
-    Linearly implicit: each step prepares one W-operator and applies it four times; the
-    order does not depend on how well W approximates the Jacobian, stability does.
+    ``rosw3`` (ROS34PW2: order 3, W-method, L-stable) or ``rodas5`` (Rodas5P: order 5,
+    embedded 4, both stiffly accurate; needs the exact Jacobian).  One factorisation
+    per step, no Newton iterations.
     """
     n = u.size
+    ns = tab[2].size
+    q = tab[7]
+    expo = -1.0 / (q + 1.0)
     f0 = np.empty(n)
     f1 = np.empty(n)
-    U1 = np.empty(n)
-    U2 = np.empty(n)
-    U3 = np.empty(n)
-    U4 = np.empty(n)
+    Us = np.empty((ns, n))
     tmp = np.empty(n)
     fs = np.empty(n)
     r = np.empty(n)
+    dfdt = np.empty(n)
     un = np.empty(n)
     err = np.empty(n)
     ui = np.empty(n)
@@ -441,8 +449,8 @@ def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_
         if t + hh >= t_next - 1e-12 * dt_out:
             hh = t_next - t
             landing = True
-        ok = _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, hh, U1, U2, U3, U4, tmp, fs, r, un, err)
-        nrhs += 3
+        ok = _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, Us, tmp, fs, r, dfdt, un, err)
+        nrhs += ns - 1
         nsteps += 1
         en = _err_norm(err, u, un, rtol, atol) if ok else np.inf
         if not (en <= 1.0):
@@ -450,7 +458,7 @@ def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_
             if not np.isfinite(en):
                 h = hh * 0.2
             else:
-                h = hh * max(0.2, 0.9 * en ** (-1.0 / 3.0))
+                h = hh * max(0.2, 0.9 * en ** expo)
             if h < 1e-14 * max(1.0, abs(t)):
                 stats[ST_RHS] += nrhs
                 stats[ST_T] = t
@@ -463,10 +471,10 @@ def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_
         if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
             hh = th * hh
             landing = False
-            _ros_step(rhs, wprep, wsolve, args, work, t, u, f0, hh, U1, U2, U3, U4, tmp, fs, r, un, err)
+            _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, Us, tmp, fs, r, dfdt, un, err)
             rhs(t + hh, un, args, f1)
             switch(t + hh, un, args, g1)
-            nrhs += 4
+            nrhs += ns
             _force_sign(g0, g1, kk, g0[kk])
             stats[ST_EVENTS] += 1
         elif kk >= 0:
@@ -474,7 +482,7 @@ def run_rosw(rhs, wprep, wsolve, switch, guard, args, work, n_switch, t0, u, dt_
         else:
             for j in range(n_switch):
                 g0[j] = g1[j]
-        fac = 4.0 if en < 1e-12 else min(4.0, max(0.2, 0.9 * en ** (-1.0 / 3.0)))
+        fac = 5.0 if en < 1e-12 else min(5.0, max(0.2, 0.9 * en ** expo))
         hnew = min(hh * fac, hmax)
         h = max(h, hnew) if landing else hnew
         h = min(h, hmax)

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 from . import kernels
-from .tableaus import METHOD_ORDER
+from .tableaus import METHOD_ORDER, ROSENBROCK_TABLEAUS
 
 METHODS = tuple(METHOD_ORDER)
 
@@ -58,10 +58,12 @@ class SolverOptions:
 
     Attributes
     ----------
-    method : {'rosw3', 'rk4', 'dopri5'}
-        ``rosw3``: adaptive Rosenbrock-W ROS34PW2, order 3, L-stable (default: it
-        treats the contact and friction stiffness implicitly).  ``rk4``: classical
-        fixed step, order 4.  ``dopri5``: adaptive Dormand-Prince 5(4), order 5.
+    method : {'rodas5', 'rosw3', 'rk4', 'dopri5'}
+        ``rodas5``: adaptive Rosenbrock Rodas5P, order 5(4), L-stable, stiffly accurate
+        (default: the wall and friction stiffness are treated implicitly, so the step
+        follows accuracy, not the explicit stability limit).  ``rosw3``: Rosenbrock-W
+        ROS34PW2, order 3(2).  ``rk4``: classical fixed step, order 4.  ``dopri5``:
+        adaptive Dormand-Prince 5(4).
     dt : float, optional
         Step of ``rk4`` (s); initial step of the adaptive methods.
     rtol : float
@@ -74,7 +76,7 @@ class SolverOptions:
         Step budget per call.
     """
 
-    method: str = "rosw3"
+    method: str = "rodas5"
     dt: float | None = None
     rtol: float = 1e-6
     atol: float = 1e-6
@@ -160,11 +162,12 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
                                               atol, h0, hmax, options.max_steps, out_t, out_u, st)
         else:
             if problem.wprep is None:
-                raise InputError("run.method", "rosw3", "this problem provides no W-operator; use rk4 or dopri5")
-            status, done = kernels.run_rosw(problem.rhs, problem.wprep, problem.wsolve, problem.switch,
-                                            problem.guard, problem.args, problem.work, problem.n_switch,
-                                            float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
-                                            options.max_steps, out_t, out_u, st)
+                raise InputError("run.method", options.method, "this problem provides no Jacobian; use rk4 or dopri5")
+            tab = ROSENBROCK_TABLEAUS[options.method]
+            status, done = kernels.run_rosenbrock(problem.rhs, problem.wprep, problem.wsolve, problem.switch,
+                                                  problem.guard, problem.args, problem.work, tab, problem.n_switch,
+                                                  float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
+                                                  options.max_steps, out_t, out_u, st)
     stats = {"accepted_steps": int(st[0]), "rejected_steps": int(st[1]), "rhs_evaluations": int(st[2]),
              "located_events": int(st[3]), "last_step_s": float(st[4]), "t_reached_s": float(st[5])}
     return Trajectory(t=out_t[:done], u=out_u[:done], status=int(status), n_done=int(done), stats=stats,

@@ -30,10 +30,9 @@ from ..contact.laws import contact_switch, friction_force, friction_slope, norma
 from .chain import DiscChain
 
 # columns of the per-disc parameter table
-P_MT, P_MU, P_JT, P_PHI, P_C, P_CT, P_R, P_DELTA, P_RMAX, P_KS, P_CS, P_MUD, P_V0, P_ON = range(14)
-N_PCOL = 14
+P_MT, P_MU, P_JT, P_PHI, P_C, P_CT, P_R, P_DELTA, P_RMAX, P_KS, P_CS, P_MUD, P_V0, P_ON, P_IMT, P_ISCHUR, P_IV0 = range(17)
+N_PCOL = 17
 D_T0, D_PSI0, D_OMEGA0, D_ALPHA = range(4)
-W_COLS = 28  # scratch per disc for the W-operator
 
 
 def state_size(n: int) -> int:
@@ -61,6 +60,9 @@ def pack(chain: DiscChain, max_radius_factor: float | None = None) -> tuple:
     P[:, P_MUD] = chain.contact.friction
     P[:, P_V0] = chain.contact.slip_velocity
     P[:, P_ON] = 1.0 if on else 0.0
+    P[:, P_IMT] = 1.0 / P[:, P_MT]
+    P[:, P_ISCHUR] = 1.0 / (P[:, P_JT] - P[:, P_MU] ** 2 / P[:, P_MT])   # 1/(J̃ − μ²/M̃)
+    P[:, P_IV0] = 1.0 / P[:, P_V0]
     K = np.ascontiguousarray(chain.lateral_stiffness, dtype=np.float64)
     Kt = np.ascontiguousarray(chain.torsional_stiffness, dtype=np.float64)
     drive = np.zeros(4)
@@ -89,7 +91,7 @@ def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
     return s
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract", "arcp", "nsz"})
 def rhs(t, u, args, du):
     """du/dt for the disc chain (see module docstring)."""
     P, K, Kt, drive = args
@@ -124,35 +126,40 @@ def rhs(t, u, args, du):
         spin = psid + w
         wo -= c * (vx * vx + vy * vy) + ct * w * spin
         if P[i, P_ON] > 0.0:
-            rho = math.sqrt(x * x + y * y)
-            gap = rho - P[i, P_DELTA]
-            if gap > 0.0:
-                nx = x / rho
-                ny = y / rho
+            r2 = x * x + y * y
+            dl = P[i, P_DELTA]
+            if r2 > dl * dl:
+                rho = math.sqrt(r2)
+                gap = rho - dl
+                irho = 1.0 / rho
+                nx = x * irho
+                ny = y * irho
                 rhod = nx * vx + ny * vy
                 fn = normal_force(gap, rhod, P[i, P_KS], P[i, P_CS])
                 vrel = spin * P[i, P_R] + nx * vy - ny * vx
-                ft = friction_force(vrel, fn, P[i, P_MUD], P[i, P_V0])
+                ft = -P[i, P_MUD] * math.tanh(vrel * P[i, P_IV0]) * fn
                 fx += -fn * nx - ft * ny
                 fy += -fn * ny + ft * nx
                 tq += P[i, P_R] * ft
                 wf += ft * vrel
                 wo += (P[i, P_KS] * gap - fn) * rhod
-        mt = P[i, P_MT]
+        imt = P[i, P_IMT]
         mu = P[i, P_MU]
         jt = P[i, P_JT]
         a = psi + th + P[i, P_PHI]
         s = math.sin(a)
         co = math.cos(a)
-        b1 = mu * spin * spin * co + mu * psidd * s + fx
-        b2 = mu * spin * spin * s - mu * psidd * co + fy
+        mo2 = mu * spin * spin
+        mpp = mu * psidd
+        b1 = mo2 * co + mpp * s + fx
+        b2 = mo2 * s - mpp * co + fy
         b3 = -jt * psidd + tq
-        thdd = (b3 + mu * (s * b1 - co * b2) / mt) / (jt - mu * mu / mt)
+        thdd = (b3 + mu * (s * b1 - co * b2) * imt) * P[i, P_ISCHUR]
         du[i] = vx
         du[n + i] = vy
         du[2 * n + i] = w
-        du[3 * n + i] = (b1 + mu * s * thdd) / mt
-        du[4 * n + i] = (b2 - mu * co * thdd) / mt
+        du[3 * n + i] = (b1 + mu * s * thdd) * imt
+        du[4 * n + i] = (b2 - mu * co * thdd) * imt
         du[5 * n + i] = thdd
     du[6 * n] = wf
     du[6 * n + 1] = wo + psid * tq_el_sum
@@ -190,42 +197,107 @@ def guard(t, u, args):
 
 
 @njit(cache=True)
-def wprep(t, u, hg, args, work):
-    """Prepare (I − hg W) per disc, W = the disc's own stiff terms (wall spring and
-    dashpot, friction slope, own damping and diagonal stiffness) through its 3×3 inertia.
+def _lu_factor(a, piv, m):
+    """In-place LU with partial pivoting of the leading m×m block of ``a``; the pivot
+    rows are stored (as floats) in ``piv``."""
+    for k in range(m):
+        p = k
+        big = abs(a[k, k])
+        for i in range(k + 1, m):
+            if abs(a[i, k]) > big:
+                big = abs(a[i, k])
+                p = i
+        piv[k] = p
+        if not (big > 1e-300) or not np.isfinite(big):
+            return False
+        if p != k:
+            for j in range(m):
+                tmp = a[k, j]
+                a[k, j] = a[p, j]
+                a[p, j] = tmp
+        inv = 1.0 / a[k, k]
+        for i in range(k + 1, m):
+            a[i, k] *= inv
+            f = a[i, k]
+            if f != 0.0:
+                for j in range(k + 1, m):
+                    a[i, j] -= f * a[k, j]
+    return True
 
-    Stores, per disc, S⁻¹ with S = A − hg C_v − hg² K_q, the inertia A and K_q.
+
+@njit(cache=True)
+def wprep(t, u, f, hg, args, work, dfdt):
+    """Exact Jacobian of :func:`rhs` (without the work accumulators) and the factorised
+    operator (I − hg J), plus the explicit time derivative ∂f/∂t.
+
+    Writing the velocity rows as A(θ) v̇ = b(t, q, v), with B_q = ∂b/∂q − (∂A/∂q) v̇ and
+    B_v = ∂b/∂v, the solve (I − hg J) d = r reduces to the 3N×3N system
+    (A − hg B_v − hg² B_q) d_v = A r_v + hg B_q r_q,  d_q = r_q + hg d_v.
+    ``work`` (see :func:`make_work`) receives the LU factors, pivots, A and B_q.
     """
     P, K, Kt, drive = args
     n = P.shape[0]
+    m = 3 * n
+    S = work[0]
+    Bq = work[1]
+    Ab = work[2]
+    aux = work[3, 0]
     tau = t - drive[0]
     psi = drive[1] + drive[2] * tau + 0.5 * drive[3] * tau * tau
     psid = drive[2] + drive[3] * tau
+    psidd = drive[3]
+    for i in range(m):
+        for j in range(m):
+            Bq[i, j] = 0.0
+            Ab[i, j] = 0.0
+            S[i, j] = 0.0
     for i in range(n):
-        wk = work[i]
+        for j in range(n):
+            Bq[i, j] = -K[i, j]
+            Bq[n + i, n + j] = -K[i, j]
+            Bq[2 * n + i, 2 * n + j] = -Kt[i, j]
+    for k in range(dfdt.size):
+        dfdt[k] = 0.0
+    for i in range(n):
+        ix, iy, it = i, n + i, 2 * n + i
         x = u[i]
         y = u[n + i]
         th = u[2 * n + i]
         vx = u[3 * n + i]
         vy = u[4 * n + i]
         w = u[5 * n + i]
+        ax_ = f[3 * n + i]
+        ay_ = f[4 * n + i]
+        at_ = f[5 * n + i]
         mt = P[i, P_MT]
         mu = P[i, P_MU]
         jt = P[i, P_JT]
         a = psi + th + P[i, P_PHI]
         s = math.sin(a)
         co = math.cos(a)
-        # inertia A (row-major in wk[9:18])
-        A00, A01, A02 = mt, 0.0, -mu * s
-        A11, A12 = mt, mu * co
-        A22 = jt
-        # K_q and C_v (3x3), own terms
-        kq00 = -K[i, i]; kq01 = 0.0; kq02 = 0.0
-        kq10 = 0.0; kq11 = -K[i, i]; kq12 = 0.0
-        kq20 = 0.0; kq21 = 0.0; kq22 = -Kt[i, i]
-        cv00 = -P[i, P_C]; cv01 = 0.0; cv02 = 0.0
-        cv10 = 0.0; cv11 = -P[i, P_C]; cv12 = 0.0
+        om = psid + w
+        Ab[ix, ix] = mt
+        Ab[iy, iy] = mt
+        Ab[ix, it] = -mu * s
+        Ab[it, ix] = -mu * s
+        Ab[iy, it] = mu * co
+        Ab[it, iy] = mu * co
+        Ab[it, it] = jt
+        # unbalance terms depending on the angle a (dθ and dΨ alike)
+        da0 = -mu * om * om * s + mu * psidd * co + mu * co * at_
+        da1 = mu * om * om * co + mu * psidd * s + mu * s * at_
+        da2 = mu * (co * ax_ + s * ay_)
+        Bq[ix, it] += da0
+        Bq[iy, it] += da1
+        Bq[it, it] += da2
+        # velocity block (local)
+        cv00 = -P[i, P_C]; cv01 = 0.0; cv02 = 2.0 * mu * om * co
+        cv10 = 0.0; cv11 = -P[i, P_C]; cv12 = 2.0 * mu * om * s
         cv20 = 0.0; cv21 = 0.0; cv22 = -P[i, P_CT]
+        # ∂b/∂Ψ̇ (for ramps): the Ω-dependent part
+        dp0 = 2.0 * mu * om * co
+        dp1 = 2.0 * mu * om * s
+        dp2 = 0.0
         if P[i, P_ON] > 0.0:
             rho = math.sqrt(x * x + y * y)
             gap = rho - P[i, P_DELTA]
@@ -238,112 +310,136 @@ def wprep(t, u, hg, args, work):
                 fn = normal_force(gap, rhod, ks, cs)
                 if fn > 0.0:
                     R = P[i, P_R]
-                    vrel = (psid + w) * R + nx * vy - ny * vx
+                    vrel = om * R + nx * vy - ny * vx
                     mud = P[i, P_MUD]
                     v0 = P[i, P_V0]
                     kap = friction_slope(vrel, fn, mud, v0)
                     tnh = math.tanh(vrel / v0)
-                    # dF_n/d(x, y) and dF_n/d(vx, vy)
+                    ft = friction_force(vrel, fn, mud, v0)
                     dfx = ks * nx + cs * (vx - nx * rhod) / rho
                     dfy = ks * ny + cs * (vy - ny * rhod) / rho
                     dfvx = cs * nx
                     dfvy = cs * ny
-                    # dV/d(x, y) and dV/d(vx, vy, w)
                     dvx = ny * rhod / rho
                     dvy = -nx * rhod / rho
-                    # dF_t = -kap dV - mud tanh dF_n
                     dtx = -kap * dvx - mud * tnh * dfx
                     dty = -kap * dvy - mud * tnh * dfy
-                    dtvx = -kap * (-ny) - mud * tnh * dfvx
+                    dtvx = kap * ny - mud * tnh * dfvx
                     dtvy = -kap * nx - mud * tnh * dfvy
                     dtw = -kap * R
-                    ft = friction_force(vrel, fn, mud, v0)
-                    # geometric terms: d(n)/d(x, y) and d(t)/d(x, y), divided by rho
                     gxx = ny * ny / rho
                     gxy = -nx * ny / rho
                     gyy = nx * nx / rho
-                    # G = -F_n (nx, ny, 0) + F_t (-ny, nx, R)
-                    kq00 += -nx * dfx + (-ny) * dtx - fn * gxx - ft * gxy
-                    kq01 += -nx * dfy + (-ny) * dty - fn * gxy - ft * gyy
-                    kq10 += -ny * dfx + nx * dtx - fn * gxy + ft * gxx
-                    kq11 += -ny * dfy + nx * dty - fn * gyy + ft * gxy
-                    kq20 += R * dtx
-                    kq21 += R * dty
-                    cv00 += -nx * dfvx + (-ny) * dtvx
-                    cv01 += -nx * dfvy + (-ny) * dtvy
-                    cv02 += (-ny) * dtw
+                    Bq[ix, ix] += -nx * dfx - ny * dtx - fn * gxx - ft * gxy
+                    Bq[ix, iy] += -nx * dfy - ny * dty - fn * gxy - ft * gyy
+                    Bq[iy, ix] += -ny * dfx + nx * dtx - fn * gxy + ft * gxx
+                    Bq[iy, iy] += -ny * dfy + nx * dty - fn * gyy + ft * gxy
+                    Bq[it, ix] += R * dtx
+                    Bq[it, iy] += R * dty
+                    cv00 += -nx * dfvx - ny * dtvx
+                    cv01 += -nx * dfvy - ny * dtvy
+                    cv02 += -ny * dtw
                     cv10 += -ny * dfvx + nx * dtvx
                     cv11 += -ny * dfvy + nx * dtvy
                     cv12 += nx * dtw
                     cv20 += R * dtvx
                     cv21 += R * dtvy
                     cv22 += R * dtw
-        h2 = hg * hg
-        s00 = A00 - hg * cv00 - h2 * kq00
-        s01 = A01 - hg * cv01 - h2 * kq01
-        s02 = A02 - hg * cv02 - h2 * kq02
-        s10 = A01 - hg * cv10 - h2 * kq10
-        s11 = A11 - hg * cv11 - h2 * kq11
-        s12 = A12 - hg * cv12 - h2 * kq12
-        s20 = A02 - hg * cv20 - h2 * kq20
-        s21 = A12 - hg * cv21 - h2 * kq21
-        s22 = A22 - hg * cv22 - h2 * kq22
-        c00 = s11 * s22 - s12 * s21
-        c01 = s12 * s20 - s10 * s22
-        c02 = s10 * s21 - s11 * s20
-        det = s00 * c00 + s01 * c01 + s02 * c02
-        if not (abs(det) > 1e-300) or not np.isfinite(det):
-            return False
-        idet = 1.0 / det
-        wk[0] = c00 * idet
-        wk[1] = (s02 * s21 - s01 * s22) * idet
-        wk[2] = (s01 * s12 - s02 * s11) * idet
-        wk[3] = c01 * idet
-        wk[4] = (s00 * s22 - s02 * s20) * idet
-        wk[5] = (s02 * s10 - s00 * s12) * idet
-        wk[6] = c02 * idet
-        wk[7] = (s01 * s20 - s00 * s21) * idet
-        wk[8] = (s00 * s11 - s01 * s10) * idet
-        wk[9] = A00; wk[10] = A01; wk[11] = A02
-        wk[12] = A01; wk[13] = A11; wk[14] = A12
-        wk[15] = A02; wk[16] = A12; wk[17] = A22
-        wk[18] = kq00; wk[19] = kq01; wk[20] = kq02
-        wk[21] = kq10; wk[22] = kq11; wk[23] = kq12
-        wk[24] = kq20; wk[25] = kq21; wk[26] = kq22
-        wk[27] = hg
-    return True
+                    dp0 += -ny * dtw
+                    dp1 += nx * dtw
+                    dp2 += R * dtw
+        # S = A - hg Bv (local part here; -hg^2 Bq added below)
+        S[ix, ix] -= hg * cv00
+        S[ix, iy] -= hg * cv01
+        S[ix, it] -= hg * cv02
+        S[iy, ix] -= hg * cv10
+        S[iy, iy] -= hg * cv11
+        S[iy, it] -= hg * cv12
+        S[it, ix] -= hg * cv20
+        S[it, iy] -= hg * cv21
+        S[it, it] -= hg * cv22
+        # explicit time derivative: a = Ψ + θ + φ and Ω = Ψ̇ + θ̇
+        g0 = psid * da0 + psidd * dp0
+        g1 = psid * da1 + psidd * dp1
+        g2 = psid * da2 + psidd * dp2
+        # solve the 3x3 inertia block for dv̇/dt
+        det = mt * (mt * jt - mu * mu * co * co) - mu * s * (mt * mu * s)
+        # A^-1 via cofactors (A symmetric)
+        i00 = (mt * jt - mu * mu * co * co) / det
+        i01 = (-(mu * s) * (mu * co)) / det
+        i02 = (mt * mu * s) / det
+        i11 = (mt * jt - mu * mu * s * s) / det
+        i12 = (-mt * mu * co) / det
+        i22 = (mt * mt) / det
+        dfdt[3 * n + i] = i00 * g0 + i01 * g1 + i02 * g2
+        dfdt[4 * n + i] = i01 * g0 + i11 * g1 + i12 * g2
+        dfdt[5 * n + i] = i02 * g0 + i12 * g1 + i22 * g2
+    h2 = hg * hg
+    for i in range(m):
+        for j in range(m):
+            S[i, j] += Ab[i, j] - h2 * Bq[i, j]
+    aux[0] = hg
+    return _lu_factor(S, aux[1:], m)
 
 
 @njit(cache=True)
 def wsolve(work, r, out, args):
-    """Apply (I − hg W)⁻¹ prepared by :func:`wprep`: per disc
-    S dv = A r_v + hg K_q r_q, dq = r_q + hg dv; the work accumulators pass through."""
+    """Apply (I − hg J)⁻¹ prepared by :func:`wprep`; the work accumulators pass through."""
     P = args[0]
     n = P.shape[0]
-    for i in range(n):
-        wk = work[i]
-        hg = wk[27]
-        rq0 = r[i]
-        rq1 = r[n + i]
-        rq2 = r[2 * n + i]
-        rv0 = r[3 * n + i]
-        rv1 = r[4 * n + i]
-        rv2 = r[5 * n + i]
-        b0 = wk[9] * rv0 + wk[10] * rv1 + wk[11] * rv2 + hg * (wk[18] * rq0 + wk[19] * rq1 + wk[20] * rq2)
-        b1 = wk[12] * rv0 + wk[13] * rv1 + wk[14] * rv2 + hg * (wk[21] * rq0 + wk[22] * rq1 + wk[23] * rq2)
-        b2 = wk[15] * rv0 + wk[16] * rv1 + wk[17] * rv2 + hg * (wk[24] * rq0 + wk[25] * rq1 + wk[26] * rq2)
-        dv0 = wk[0] * b0 + wk[1] * b1 + wk[2] * b2
-        dv1 = wk[3] * b0 + wk[4] * b1 + wk[5] * b2
-        dv2 = wk[6] * b0 + wk[7] * b1 + wk[8] * b2
-        out[3 * n + i] = dv0
-        out[4 * n + i] = dv1
-        out[5 * n + i] = dv2
-        out[i] = rq0 + hg * dv0
-        out[n + i] = rq1 + hg * dv1
-        out[2 * n + i] = rq2 + hg * dv2
-    for k in range(6 * n, r.size):
+    m = 3 * n
+    S = work[0]
+    Bq = work[1]
+    Ab = work[2]
+    aux = work[3, 0]
+    hg = aux[0]
+    b = work[4, 0]
+    for i in range(m):
+        acc = 0.0
+        for j in range(m):
+            acc += Ab[i, j] * r[m + j] + hg * Bq[i, j] * r[j]
+        b[i] = acc
+    _lu_solve_pivf(S, aux[1:], b, m)
+    for i in range(m):
+        out[m + i] = b[i]
+        out[i] = r[i] + hg * b[i]
+    for k in range(2 * m, r.size):
         out[k] = r[k]
 
 
+@njit(cache=True)
+def _lu_solve_pivf(a, pivf, b, m):
+    for k in range(m):
+        p = int(pivf[k])
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(1, m):
+        s = b[i]
+        for j in range(i):
+            s -= a[i, j] * b[j]
+        b[i] = s
+    for i in range(m - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, m):
+            s -= a[i, j] * b[j]
+        b[i] = s / a[i, i]
+
+
 def make_work(n: int) -> np.ndarray:
-    return np.zeros((n, W_COLS))
+    """Scratch for :func:`wprep`/:func:`wsolve`: 5 planes of (3N)×(3N): LU of S, B_q, A,
+    [hg, pivots...], a solve buffer."""
+    m = 3 * n
+    return np.zeros((5, m, max(m, 1) + 1))
+
+
+def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor: float | None = None):
+    """A :class:`~drillwhirl.integrate.solve.Problem` for ``chain`` (drive set later
+    with :func:`set_drive`).  ``frequency_hz`` sets the velocity scale of the absolute
+    tolerances."""
+    from ..integrate.solve import Problem
+
+    args = pack(chain, max_radius_factor)
+    return Problem(rhs=rhs, switch=switch, guard=guard, args=args, n_switch=chain.n,
+                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n))

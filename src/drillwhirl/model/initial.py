@@ -1,0 +1,54 @@
+"""Initial states of the disc chain.
+
+* ``quiescent``: every disc at rest at ``offset`` [m] from the borehole axis (along x,
+  0 by default), torsion θ = 0 and spinning with the drive (θ̇ = 0).
+* ``backward-whirl``: every disc on the wall (ρ = δ), rolling backwards without slip:
+  orbit speed −(R/δ)·Ω·δ along the tangent, so V_rel = 0 at the start.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import InputError
+from .chain import DiscChain
+from .dynamics import state_size
+
+KINDS = ("quiescent", "backward-whirl")
+
+
+def initial_state(chain: DiscChain, speed_hz: float, kind: str = "quiescent", offset: float = 0.0,
+                  angle: float = 0.0) -> np.ndarray:
+    """State vector u(0) (length 6N+2) for the chosen kind of start.
+
+    Parameters
+    ----------
+    speed_hz : float
+        Drive speed at t = 0 [Hz] (sets the rolling speed of ``backward-whirl``).
+    offset : float
+        Initial radial offset of ``quiescent`` [m] (must be below the clearance).
+    angle : float
+        Angle of the initial offset/contact point [rad] (frame rotation).
+    """
+    n = chain.n
+    u = np.zeros(state_size(n))
+    c, s = math.cos(angle), math.sin(angle)
+    if kind == "quiescent":
+        d = np.asarray(chain.clearance, dtype=float)
+        if not (0.0 <= offset) or (chain.contact.enabled and np.any(offset >= d)):
+            raise InputError("initial.offset", offset, f"0 <= offset < clearance ({d.min():g} m)")
+        u[0:n] = offset * c
+        u[n:2 * n] = offset * s
+    elif kind == "backward-whirl":
+        d = np.asarray(chain.clearance, dtype=float)
+        R = np.asarray(chain.radius, dtype=float)
+        om = 2 * math.pi * speed_hz
+        u[0:n] = d * c
+        u[n:2 * n] = d * s
+        vt = -R * om                 # tangential speed for zero slip: ρ α̇ = −R Ω
+        u[3 * n:4 * n] = -vt * s
+        u[4 * n:5 * n] = vt * c
+    else:
+        raise InputError("initial", kind, f"one of {', '.join(KINDS)}")
+    return u

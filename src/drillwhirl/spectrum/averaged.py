@@ -1,0 +1,140 @@
+"""Averaged (Welch) spectra of the lateral response, one-sided and full (two-sided).
+
+For a speed step the samples after the settling fraction are cut into ``n_segments``
+overlapping segments, each detrended (mean removed), Hann-windowed and zero-padded; the
+periodograms are averaged (Welch's method, ``scipy.signal.welch``).
+
+* One-sided amplitude spectrum of x, as in the paper:  A_x(f) = sqrt(2 P_xx(f))  [m]
+  (a sinusoid of amplitude a gives a peak of height a).
+* Full spectrum of the complex orbit z = x + i y:  A_z(f) = sqrt(P_zz(f)), f ∈ (−fs/2, fs/2)
+  [m].  A circular orbit z = a e^{iωt} gives one peak of height a at f = ω/2π: positive
+  for forward whirl (with the spin), negative for backward whirl.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import signal
+
+from ..errors import InputError
+
+
+@dataclass(frozen=True)
+class SpectrumOptions:
+    """How a step's spectrum is estimated.
+
+    Attributes
+    ----------
+    settle_fraction : float
+        Fraction of each dwell discarded as transient before analysis (0 ≤ s < 1).
+    n_segments : int
+        Number of averaged segments (≥ 1).
+    overlap : float
+        Overlap of consecutive segments (0 ≤ overlap < 1).
+    pad : int
+        Zero-padding factor of each segment (≥ 1): finer frequency grid, same resolution.
+    max_hz : float, optional
+        Highest |f| kept in the stored spectra (default: Nyquist).
+    """
+
+    settle_fraction: float = 0.5
+    n_segments: int = 4
+    overlap: float = 0.5
+    pad: int = 2
+    max_hz: float | None = None
+
+    def __post_init__(self):
+        if not (0.0 <= self.settle_fraction < 1.0):
+            raise InputError("spectrum.settle_fraction", self.settle_fraction, "a fraction in [0, 1)")
+        if not (isinstance(self.n_segments, int) and self.n_segments >= 1):
+            raise InputError("spectrum.n_segments", self.n_segments, "an integer >= 1")
+        if not (0.0 <= self.overlap < 1.0):
+            raise InputError("spectrum.overlap", self.overlap, "a fraction in [0, 1)")
+        if not (isinstance(self.pad, int) and self.pad >= 1):
+            raise InputError("spectrum.pad", self.pad, "an integer >= 1")
+        if self.max_hz is not None and not (self.max_hz > 0):
+            raise InputError("spectrum.max_hz", self.max_hz, "> 0 Hz")
+
+    def segment_length(self, n_samples: int) -> int:
+        """Samples per segment so that ``n_segments`` overlapping segments fill the window."""
+        return max(8, int(n_samples / (1 + (self.n_segments - 1) * (1 - self.overlap))))
+
+    def resolution_hz(self, dwell_s: float) -> float:
+        """Frequency resolution 1/T_segment [Hz] for a dwell of ``dwell_s`` seconds."""
+        window = dwell_s * (1 - self.settle_fraction)
+        return (1 + (self.n_segments - 1) * (1 - self.overlap)) / window
+
+
+def frequency_grids(n_samples: int, fs: float, opts: SpectrumOptions) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided and full (ascending, signed) frequency grids [Hz] for a window of
+    ``n_samples`` samples at ``fs`` Hz, truncated to ``opts.max_hz``."""
+    nper = opts.segment_length(n_samples)
+    nfft = nper * opts.pad
+    f1 = np.fft.rfftfreq(nfft, 1.0 / fs)
+    f2 = np.fft.fftshift(np.fft.fftfreq(nfft, 1.0 / fs))
+    if opts.max_hz is not None:
+        f1 = f1[f1 <= opts.max_hz]
+        f2 = f2[np.abs(f2) <= opts.max_hz]
+    return f1, f2
+
+
+def averaged_spectra(x: np.ndarray, y: np.ndarray, fs: float, opts: SpectrumOptions):
+    """Welch-averaged amplitude spectra of each column (disc) of ``x`` and ``z = x + i y``.
+
+    Parameters
+    ----------
+    x, y : ndarray, shape (n_samples, n_disc)
+        Lateral displacements [m] in the analysis window (already past settling).
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    f1, ax : one-sided grid [Hz] and amplitude of x [m], shape (n_disc, n_f1)
+    f2, az : full signed grid [Hz] and amplitude of z [m], shape (n_disc, n_f2)
+    """
+    n = x.shape[0]
+    nper = opts.segment_length(n)
+    nper = min(nper, n)
+    nover = int(nper * opts.overlap)
+    nfft = nper * opts.pad
+    f1, px = signal.welch(x, fs=fs, window="hann", nperseg=nper, noverlap=nover, nfft=nfft,
+                          detrend="constant", scaling="spectrum", axis=0, return_onesided=True)
+    z = x + 1j * y
+    f2, pz = signal.welch(z, fs=fs, window="hann", nperseg=nper, noverlap=nover, nfft=nfft,
+                          detrend="constant", scaling="spectrum", axis=0, return_onesided=False)
+    f2 = np.fft.fftshift(f2)
+    pz = np.fft.fftshift(pz, axes=0)
+    ax = np.sqrt(2.0 * px)
+    ax[0] = np.sqrt(px[0])
+    az = np.sqrt(pz)
+    if opts.max_hz is not None:
+        k1 = f1 <= opts.max_hz
+        k2 = np.abs(f2) <= opts.max_hz
+        f1, ax, f2, az = f1[k1], ax[k1], f2[k2], az[k2]
+    return f1, ax.T, f2, az.T
+
+
+def peak_frequency(freq: np.ndarray, amp: np.ndarray, min_abs_hz: float = 0.0) -> np.ndarray:
+    """Frequency of the largest peak of each row of ``amp`` [Hz], refined by a parabola
+    through the log-amplitudes of the three bins around the maximum.  Bins with
+    |f| < ``min_abs_hz`` are ignored (removes the static offset)."""
+    amp = np.atleast_2d(amp)
+    out = np.full(amp.shape[0], np.nan)
+    mask = np.abs(freq) >= min_abs_hz
+    idx_all = np.flatnonzero(mask)
+    df = freq[1] - freq[0] if freq.size > 1 else 0.0
+    for r in range(amp.shape[0]):
+        a = amp[r, idx_all]
+        if a.size == 0 or not np.any(a > 0):
+            continue
+        j = idx_all[int(np.argmax(a))]
+        f = freq[j]
+        if 0 < j < freq.size - 1 and amp[r, j - 1] > 0 and amp[r, j + 1] > 0:
+            la, lb, lc = np.log(amp[r, j - 1]), np.log(amp[r, j]), np.log(amp[r, j + 1])
+            den = la - 2 * lb + lc
+            if den < 0:
+                f = f + 0.5 * (la - lc) / den * df
+        out[r] = f
+    return out
