@@ -29,17 +29,18 @@ def main() -> None:
 
 
 def _register() -> None:
-    from . import beam as _beam
-    from . import core as _core
-    from . import plot as _plot
+    from . import beam, core, plot
 
-    for mod in (_core, _beam, _plot):
-        for cmd in getattr(mod, "COMMANDS", ()):
+    for mod in (core, beam, plot):
+        for cmd in mod.COMMANDS:
             main.add_command(cmd)
-    try:  # later commands register themselves when their modules exist
-        from . import later as _later  # noqa: F401
-    except ImportError:
-        pass
+    for name in ("extra",):  # commands of later layers register here when present
+        try:
+            mod = __import__(f"drillwhirl.cli.{name}", fromlist=["COMMANDS"])
+        except ModuleNotFoundError:
+            continue
+        for cmd in mod.COMMANDS:
+            main.add_command(cmd)
 
 
 _register()

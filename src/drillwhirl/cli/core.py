@@ -1,0 +1,163 @@
+"""Commands of the whirl core: ``cases``, ``case show``, ``modes``, ``sweep``."""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ..errors import InputError
+from ..units import parse_quantity
+
+
+def _speed(value, name):
+    return None if value is None else parse_quantity(value, "speed", name)
+
+
+def _time(value, name):
+    return None if value is None else parse_quantity(value, "time", name)
+
+
+def _out_path(out: str) -> Path:
+    p = Path(out)
+    if p.exists() and p.is_dir():
+        raise InputError("--out", out, "a file path (FILE.nc), not a directory")
+    if p.suffix not in (".nc", ".nc4"):
+        raise InputError("--out", out, "a netCDF file name ending in .nc")
+    return p
+
+
+@click.command("cases")
+def cases() -> None:
+    """List the preset cases."""
+    from ..case import load_case, preset_names
+
+    for name in preset_names():
+        c = load_case(name)
+        click.echo(f"{name:22s} {c.description}")
+
+
+@click.group("case")
+def case() -> None:
+    """Inspect cases."""
+
+
+@case.command("show")
+@click.argument("name")
+def case_show(name: str) -> None:
+    """Print a preset (or case file) as a TOML case file to copy and edit."""
+    from ..case import load_case, read_case_text
+
+    text, _ = read_case_text(name)
+    load_case(name)  # it must validate
+    click.echo(text, nl=False)
+
+
+@click.command("modes")
+@click.argument("case_name", metavar="CASE")
+@click.option("--excite-mode", type=int, default=None, help="Tune the unbalance to this lateral mode first.")
+@click.option("--hook-load", default=None, help="Hook load of a string case (N, kN, MN).")
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
+    """Natural frequencies and mode shapes of the linearised chain without contact (Table 2)."""
+    from ..case import load_case
+    from ..model.modes import lateral_modes, modal_participation, torsional_modes
+    from ..sweep.study import case_chain
+
+    c = load_case(case_name)
+    h = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
+    chain, _ = case_chain(c, excite_mode, h)
+    lat = lateral_modes(chain)
+    tor = torsional_modes(chain)
+    out = {
+        "case": c.name,
+        "n_disc": chain.n,
+        "lateral_hz": lat.frequencies_hz.tolist(),
+        "lateral_shapes": lat.shapes.T.tolist(),
+        "torsional_hz": tor.frequencies_hz.tolist(),
+        "torsional_shapes": tor.shapes.T.tolist(),
+        "modal_participation": modal_participation(chain).tolist(),
+        "eccentricity_m": np.asarray(chain.eccentricity).tolist(),
+        "phase_rad": np.asarray(chain.phase).tolist(),
+    }
+    if as_json:
+        click.echo(json.dumps(out, indent=2))
+        return
+    click.echo(f"{c.name}: {chain.n} discs")
+    click.echo("lateral modes (Hz) and shapes (max |phi| = 1):")
+    for k, f in enumerate(out["lateral_hz"]):
+        click.echo(f"  {k + 1}: {f:10.5f}  " + " ".join(f"{v:+.4f}" for v in out["lateral_shapes"][k])
+                   + f"   participation {out['modal_participation'][k]:.3f}")
+    click.echo("torsional modes (Hz):")
+    for k, f in enumerate(out["torsional_hz"]):
+        click.echo(f"  {k + 1}: {f:10.5f}  " + " ".join(f"{v:+.4f}" for v in out["torsional_shapes"][k]))
+
+
+@click.command("sweep")
+@click.argument("case_name", metavar="CASE")
+@click.option("--excite-mode", type=int, default=None, help="Tune the unbalance to excite this lateral mode alone.")
+@click.option("--start", default=None, help="First speed (Hz, or e.g. 6rpm).")
+@click.option("--stop", default=None, help="Last speed (Hz or rpm).")
+@click.option("--step", default=None, help="Speed increment (Hz or rpm).")
+@click.option("--dwell", default=None, help="Time at each speed (s).")
+@click.option("--direction", type=click.Choice(["up", "down", "up-down"]), default=None)
+@click.option("--dt", default=None, help="Time step (s) of rk4; 'auto' (default) picks a safe one.")
+@click.option("--method", type=click.Choice(["rk4", "rodas5", "rosw3", "dopri5"]), default=None)
+@click.option("--rtol", type=float, default=None, help="Relative tolerance of the adaptive methods.")
+@click.option("--samples-per-s", type=float, default=None, help="Integrator output rate (Hz).")
+@click.option("--save-samples-per-s", type=float, default=None, help="Rate of the saved time series (Hz).")
+@click.option("--hook-load", default=None, help="Hook load of a string case (N, kN, MN).")
+@click.option("--stabilisers", type=int, default=None, help="Number of stabilisers of a string case.")
+@click.option("--checkpoint", default=None, help="Checkpoint file (default: OUT + '.ckpt').")
+@click.option("--resume", is_flag=True, help="Continue an interrupted run from its checkpoint.")
+@click.option("--allow-unstable-dt", is_flag=True, help="Skip the explicit stability check (for experiments).")
+@click.option("--progress/--no-progress", default=True, help="Show a progress bar.")
+@click.option("--out", required=True, help="Result file (netCDF, .nc).")
+def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, method, rtol, samples_per_s,
+          save_samples_per_s, hook_load, stabilisers, checkpoint, resume, allow_unstable_dt, progress, out) -> None:
+    """Run a stepped speed sweep (run-up, run-down) and write the result Dataset."""
+    from ..case import load_case
+    from ..errors import DivergenceError
+    from ..sweep.io import write_dataset
+    from ..sweep.study import run_case_sweep, sweep_spec
+
+    outp = _out_path(out)
+    c = load_case(case_name)
+    spec = sweep_spec(c, start_hz=_speed(start, "--start"), stop_hz=_speed(stop, "--stop"),
+                      step_hz=_speed(step, "--step"), dwell_s=_time(dwell, "--dwell"), direction=direction)
+    dt_v = None
+    if dt is not None and dt != "auto":
+        dt_v = parse_quantity(dt, "time", "--dt")
+        if not dt_v > 0:
+            raise InputError("--dt", dt, "a time step > 0 s or 'auto'")
+    if rtol is not None and not (0 < rtol < 1):
+        raise InputError("--rtol", rtol, "a relative tolerance in (0, 1)")
+    for name, v in (("--samples-per-s", samples_per_s), ("--save-samples-per-s", save_samples_per_s)):
+        if v is not None and not (math.isfinite(v) and v > 0):
+            raise InputError(name, v, "a rate > 0 Hz")
+    h = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
+    ckpt = checkpoint or str(outp) + ".ckpt"
+    run_over = {"dt_s": dt_v, "method": method, "rtol": rtol, "samples_per_s": samples_per_s,
+                "save_samples_per_s": save_samples_per_s}
+    try:
+        ds = run_case_sweep(c, excite_mode=excite_mode, spec=spec, run_over=run_over, hook_load_n=h,
+                            stabilisers=stabilisers, allow_unstable=allow_unstable_dt, progress=progress,
+                            checkpoint=ckpt, resume=resume)
+    except DivergenceError as exc:
+        if getattr(exc, "partial", None) is not None:
+            part = outp.with_name(outp.stem + ".partial" + outp.suffix)
+            write_dataset(exc.partial, part)
+            exc.args = (f"{exc} -- the {exc.partial.attrs['completed_steps']} finished steps are in {part}",)
+        raise
+    write_dataset(ds, outp)
+    if os.path.exists(ckpt):
+        os.remove(ckpt)
+    n_up = int((ds.direction.values == "up").sum())
+    click.echo(f"wrote {outp}: {ds.sizes['step']} steps ({n_up} up), {ds.sizes['disc']} discs, "
+               f"{ds.attrs.get('solver_accepted_steps', 0)} integrator steps")
+
+
+COMMANDS = [cases, case, modes, sweep]

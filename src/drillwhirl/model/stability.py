@@ -1,0 +1,86 @@
+"""Time-step safety for the explicit integrators.
+
+The fastest linearised dynamics of the chain in contact are
+
+* the wall mode of each disc, ω_c = sqrt((k_s + K_ii) / M̃_i)  (imaginary axis);
+* the free lateral and torsional modes (imaginary axis);
+* the friction "damper" in rolling contact, a real eigenvalue
+  λ_f = μ_d F_n / V_0 · (1/M̃ + R²/J_eff), J_eff = J + m e² M/M̃, with F_n estimated as
+  the centripetal force of rolling backward whirl at the top speed,
+  F_n ≈ M̃ δ (R/δ · 2π f_max)².
+
+RK4 is stable for |h ω| < 2√2 on the imaginary axis and h λ < 2.785 on the negative
+real axis.  :func:`auto_time_step` takes the smallest of 0.7 × that limit, 1/8 of the
+wall period (so that impacts are resolved) and 1/40 of the fastest whirl period.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import StabilityError
+from .chain import DiscChain
+
+RK4_IMAG = 2.0 * math.sqrt(2.0)
+RK4_REAL = 2.785
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    contact_rad_s: float
+    lateral_rad_s: float
+    torsional_rad_s: float
+    friction_rate_per_s: float
+    rk4_limit_s: float
+    auto_dt_s: float
+
+    def as_dict(self) -> dict:
+        return {k: float(getattr(self, k)) for k in self.__dataclass_fields__}
+
+
+def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
+    mt = chain.lateral_mass
+    jt = chain.torsional_inertia
+    K = np.asarray(chain.lateral_stiffness, float)
+    Kt = np.asarray(chain.torsional_stiffness, float)
+    lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(mt), eigvals_only=True).max())))
+    tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
+    R = np.asarray(chain.radius, float)
+    d = np.asarray(chain.clearance, float)
+    whirl_hz = max_speed_hz * float(np.max(R / d))
+    if chain.contact.enabled:
+        wc = float(np.max(np.sqrt((chain.contact.stiffness + np.diag(K)) / mt)))
+        fn = mt * d * (R / d * 2 * math.pi * max_speed_hz) ** 2
+        jeff = np.asarray(chain.polar_inertia) + chain.unbalance * np.asarray(chain.eccentricity) * np.asarray(chain.mass) / mt
+        lam = float(np.max(chain.contact.friction * fn / chain.contact.slip_velocity * (1 / mt + R**2 / jeff)))
+    else:
+        wc, lam = 0.0, 0.0
+    wmax = max(wc, lat, tor, 1e-12)
+    limit = RK4_IMAG / wmax
+    if lam > 0:
+        limit = min(limit, RK4_REAL / lam)
+    auto = 0.7 * limit
+    if wc > 0:
+        auto = min(auto, 2 * math.pi / wc / 8.0)
+    if whirl_hz > 0:
+        auto = min(auto, 1.0 / (40.0 * whirl_hz))
+    return StabilityReport(wc, lat, tor, lam, limit, auto)
+
+
+def auto_time_step(chain: DiscChain, max_speed_hz: float) -> float:
+    """The default RK4 step [s] for a run up to ``max_speed_hz`` (see module docstring)."""
+    return stability_report(chain, max_speed_hz).auto_dt_s
+
+
+def check_time_step(chain: DiscChain, dt: float, max_speed_hz: float) -> StabilityReport:
+    """Refuse an explicit step above the stability limit, naming the step to use."""
+    rep = stability_report(chain, max_speed_hz)
+    if dt > rep.rk4_limit_s:
+        raise StabilityError(
+            f"run.dt_s = {dt:g} s is above the RK4 stability limit {rep.rk4_limit_s:.3g} s of this case "
+            f"(wall mode {rep.contact_rad_s / (2 * math.pi):.3g} Hz, friction rate {rep.friction_rate_per_s:.3g} 1/s); "
+            f"use dt_s <= {rep.auto_dt_s:.3g} s (or 'auto'), or an implicit method (rodas5)")
+    return rep
