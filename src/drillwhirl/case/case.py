@@ -245,13 +245,15 @@ def run_table(table: dict) -> dict:
     return v
 
 
-def run_options(run: dict, dt: float | None = None, **over) -> RunOptions:
-    """RunOptions from a validated ``[run]`` dict; ``dt`` replaces 'auto'."""
+def run_options(run: dict, dt: float | None = None, spectrum_max_hz: float | None = None, **over) -> RunOptions:
+    """RunOptions from a validated ``[run]`` dict; ``dt`` replaces 'auto'; spectra are
+    kept up to ``spectrum_max_hz`` (default: Nyquist)."""
     r = dict(run)
     r.update({k: v for k, v in over.items() if v is not None})
     solver = SolverOptions(method=r["method"], dt=r["dt_s"] if r["dt_s"] is not None else dt,
                            rtol=r["rtol"], atol=r["atol"])
-    spec = SpectrumOptions(settle_fraction=r["settle_fraction"], n_segments=r["segments"], overlap=r["overlap"])
+    spec = SpectrumOptions(settle_fraction=r["settle_fraction"], n_segments=r["segments"], overlap=r["overlap"],
+                           max_hz=spectrum_max_hz)
     return RunOptions(solver=solver, samples_per_s=r["samples_per_s"], save_samples_per_s=r["save_samples_per_s"],
                       spectrum=spec, initial=r["initial"], initial_offset=r["initial_offset_m"])
 

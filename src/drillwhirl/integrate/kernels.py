@@ -27,6 +27,12 @@ rhs evaluations, located events, last step size, time reached].
 
 Status codes: 0 ok, 1 non-finite state, 2 guard violated, 3 step budget exhausted,
 4 step size underflow.
+
+Caching: the kernels are cached on disk (``cache=True``) for the callables of the
+package's own models, whose dispatchers can be found again by a later process.  For any
+other callables (a user's or a test's right-hand side) :data:`UNCACHED` holds twins of the
+same kernels compiled without caching, so that such callables never enter the on-disk
+index (an entry whose callable cannot be found again breaks later saves of that index).
 """
 from __future__ import annotations
 
@@ -508,3 +514,21 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch,
     stats[ST_H] = h
     stats[ST_T] = t
     return OK, n_out
+
+
+# ----------------------------------------------------------------------------- uncached twins
+def _uncached_twins(names):
+    """Recompile the named kernels without on-disk caching, calling each other."""
+    from types import FunctionType
+
+    g = dict(globals())
+    for nm in names:
+        f = globals()[nm].py_func
+        g[nm] = FunctionType(f.__code__, g, nm, f.__defaults__, f.__closure__)
+    for nm in names:
+        g[nm] = njit(g[nm])
+    return {nm: g[nm] for nm in names}
+
+
+UNCACHED = _uncached_twins(["_locate", "_rk4_step", "run_rk4", "_dp5_step", "run_dopri5", "_rb_step",
+                            "run_rosenbrock"])

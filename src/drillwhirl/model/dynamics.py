@@ -442,4 +442,5 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
 
     args = pack(chain, max_radius_factor)
     return Problem(rhs=rhs, switch=switch, guard=guard, args=args, n_switch=chain.n,
-                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n))
+                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
+                   cacheable=True)

@@ -10,8 +10,11 @@ The fastest linearised dynamics of the chain in contact are
   F_n ≈ M̃ δ (R/δ · 2π f_max)².
 
 RK4 is stable for |h ω| < 2√2 on the imaginary axis and h λ < 2.785 on the negative
-real axis.  :func:`auto_time_step` takes the smallest of 0.7 × that limit, 1/8 of the
-wall period (so that impacts are resolved) and 1/40 of the fastest whirl period.
+real axis.  :func:`auto_time_step` takes the smallest of 0.7 × that limit, 1/6 of the
+wall period (RK4's phase error is then (ωh)⁴/120 ≈ 1 % per wall period, so impacts are
+resolved) and 1/40 of the fastest whirl period (R/δ times the top speed).  For the paper's
+two-disc model this is 3.4 ms; halving it changes the whirl frequencies by < 2e-4
+relative and the contact-onset speeds not at all (benchmarks/bench_sweep.py).
 """
 from __future__ import annotations
 
@@ -26,6 +29,7 @@ from .chain import DiscChain
 
 RK4_IMAG = 2.0 * math.sqrt(2.0)
 RK4_REAL = 2.785
+WALL_STEPS = 6.0   # steps per wall-mode period in the automatic step
 
 
 @dataclass(frozen=True)
@@ -64,7 +68,7 @@ def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
         limit = min(limit, RK4_REAL / lam)
     auto = 0.7 * limit
     if wc > 0:
-        auto = min(auto, 2 * math.pi / wc / 8.0)
+        auto = min(auto, 2 * math.pi / wc / WALL_STEPS)
     if whirl_hz > 0:
         auto = min(auto, 1.0 / (40.0 * whirl_hz))
     return StabilityReport(wc, lat, tor, lam, limit, auto)

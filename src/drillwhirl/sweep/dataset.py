@@ -70,8 +70,8 @@ def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str
     data["other_work_j"] = (("step",), np.array(state.other_work[:ns]),
                             {"units": "J", "long_name": "work of damping, wall dashpot and drive during the step"})
     if ns and len(state.spec_x):
-        sx = np.array(state.spec_x).reshape(ns, n, -1)
-        sz = np.array(state.spec_z).reshape(ns, n, -1)
+        sx = np.array(state.spec_x, dtype=np.float32).reshape(ns, n, -1)
+        sz = np.array(state.spec_z, dtype=np.float32).reshape(ns, n, -1)
         if sx.shape[2] == f1.size and sz.shape[2] == f2.size:
             data["spectrum_x"] = (("step", "disc", "frequency"), sx,
                                   {"units": "m", "long_name": "averaged one-sided amplitude spectrum of x"})

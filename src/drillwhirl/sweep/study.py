@@ -55,7 +55,12 @@ def run_case_sweep(case: Case, *, excite_mode: int | None = None, spec: SweepSpe
     fmax = max(spec.start_hz, spec.stop_hz)
     dt = run["dt_s"] if run.get("dt_s") is not None else auto_time_step(chain, fmax)
     run["dt_s"] = dt
-    opts = run_options(run)
+    # keep the spectra up to 1.5 x the fastest rolling whirl, (R/δ)·f_max (or Nyquist)
+    import numpy as np
+
+    fkeep = 1.5 * float(np.max(np.asarray(chain.radius) / np.asarray(chain.clearance))) * fmax
+    fkeep = fkeep if fkeep < 0.5 * run["samples_per_s"] else None
+    opts = run_options(run, spectrum_max_hz=fkeep)
     if opts.solver.method == "rk4" and not allow_unstable:
         check_time_step(chain, dt, fmax)
     attrs.update({"dt_s": float(dt), "sweep_start_hz": spec.start_hz, "sweep_stop_hz": spec.stop_hz,
