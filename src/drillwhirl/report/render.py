@@ -1,0 +1,63 @@
+"""Render the comparison report as Markdown and as one self-contained HTML file."""
+from __future__ import annotations
+
+import base64
+import html
+from pathlib import Path
+
+STATUS_MARK = {"reproduced": "✅ reproduced", "differing": "⚠️ differing", "not checkable": "➖ not checkable"}
+
+
+def markdown(title: str, intro: list[str], tables: list[tuple[str, list[str], list[list[str]]]], claims,
+             figures: list[tuple[str, Path]], notes: list[str], root: Path) -> str:
+    lines = [f"# {title}", ""]
+    lines += intro + [""]
+    lines += ["## Claims of the paper against our results", "",
+              "| # | where | the paper | drillwhirl | status |", "|---|---|---|---|---|"]
+    for k, c in enumerate(claims, 1):
+        lines.append(f"| {k} | {c.section} | {c.paper} | {c.measured} | {STATUS_MARK.get(c.status, c.status)} |")
+    lines.append("")
+    for name, head, rows in tables:
+        lines += [f"## {name}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        lines.append("")
+    if notes:
+        lines += ["## Notes and the paper's inconsistencies", ""] + [f"* {n}" for n in notes] + [""]
+    lines += ["## Figures", ""]
+    for cap, p in figures:
+        lines += [f"### {cap}", "", f"![{cap}]({p.relative_to(root).as_posix()})", ""]
+    return "\n".join(lines)
+
+
+def _inline(md_text: str) -> str:
+    return html.escape(md_text)
+
+
+def html_page(title: str, intro: list[str], tables, claims, figures, notes) -> str:
+    css = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+           "table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:4px 8px;"
+           "vertical-align:top}th{background:#f3f3f3}img{max-width:100%;border:1px solid #ddd}"
+           ".reproduced{color:#176917}.differing{color:#a05a00}.notcheckable{color:#666}")
+    out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
+           f"<style>{css}</style></head><body><h1>{html.escape(title)}</h1>"]
+    out += [f"<p>{_inline(p)}</p>" for p in intro]
+    out.append("<h2>Claims of the paper against our results</h2><table><tr><th>#</th><th>where</th>"
+               "<th>the paper</th><th>drillwhirl</th><th>status</th></tr>")
+    for k, c in enumerate(claims, 1):
+        cls = c.status.replace(" ", "")
+        out.append(f"<tr><td>{k}</td><td>{_inline(c.section)}</td><td>{_inline(c.paper)}</td>"
+                   f"<td>{_inline(c.measured)}</td><td class='{cls}'>{_inline(STATUS_MARK.get(c.status, c.status))}</td></tr>")
+    out.append("</table>")
+    for name, head, rows in tables:
+        out.append(f"<h2>{html.escape(name)}</h2><table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
+        for r in rows:
+            out.append("<tr>" + "".join(f"<td>{_inline(x)}</td>" for x in r) + "</tr>")
+        out.append("</table>")
+    if notes:
+        out.append("<h2>Notes and the paper's inconsistencies</h2><ul>" + "".join(f"<li>{_inline(n)}</li>" for n in notes) + "</ul>")
+    out.append("<h2>Figures</h2>")
+    for cap, p in figures:
+        b64 = base64.b64encode(Path(p).read_bytes()).decode()
+        out.append(f"<h3>{html.escape(cap)}</h3><img alt='{html.escape(cap)}' src='data:image/png;base64,{b64}'>")
+    out.append("</body></html>")
+    return "\n".join(out)

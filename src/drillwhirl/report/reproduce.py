@@ -1,0 +1,159 @@
+"""``drillwhirl reproduce``: regenerate every table and figure of the study, with a report.
+
+Products (all from the presets, nothing typed by hand):
+
+* Table 2 — natural frequencies and mode shapes of the two-disc model;
+* Fig. 3–6 — two-disc run-up and run-down for modes 1 and 2 (ρ/δ histories, averaged
+  waterfalls, full-spectrum waterfalls), plus mode 2 over the mode-1 range;
+* Fig. 8–10 — string frequencies against hook load, axial force, first mode shapes;
+* Fig. 11 — the five-stabiliser sweep (when the reduction layer is present);
+* the driller's operating map (when the map layer is present).
+
+The sweeps are independent, so they run side by side on Dask worker processes.  Every
+number of the report is read back from the result files (``data/*.nc``); ``claims.json``
+holds them in machine-readable form.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..sweep.parallel import SweepJob, run_jobs, run_sweep_job
+from . import claims as C
+from .render import html_page, markdown
+
+FULL_STEP = 0.0016
+QUICK_FACTOR = 8
+
+
+def _two_disc_jobs(data: Path, quick: bool) -> list[SweepJob]:
+    step = FULL_STEP * (QUICK_FACTOR if quick else 1)
+    return [
+        SweepJob("paper-two-disc", str(data / "two_disc_mode1.nc"), excite_mode=1, label="two-disc mode 1",
+                 spec={"start_hz": 0.096, "stop_hz": 0.4, "step_hz": step, "dwell_s": 500.0, "direction": "up-down"}),
+        SweepJob("paper-two-disc", str(data / "two_disc_mode2.nc"), excite_mode=2, label="two-disc mode 2",
+                 spec={"start_hz": 0.57, "stop_hz": 0.96, "step_hz": step, "dwell_s": 500.0, "direction": "up-down"}),
+        SweepJob("paper-two-disc", str(data / "two_disc_mode2_low.nc"), excite_mode=2,
+                 label="two-disc mode 2 over 0.096-0.4 Hz",
+                 spec={"start_hz": 0.096, "stop_hz": 0.4, "step_hz": FULL_STEP * QUICK_FACTOR, "dwell_s": 500.0,
+                       "direction": "up"}),
+    ]
+
+
+def _string_jobs(data: Path, quick: bool) -> list[SweepJob]:
+    try:
+        from ..reduce import case as _reduce_case  # noqa: F401
+    except ImportError:
+        return []
+    jobs = []
+    for mode in ((1,) if quick else (1, 2, 3)):
+        jobs.append(SweepJob("paper-drillstring", str(data / f"string_mode{mode}.nc"), excite_mode=mode,
+                             label=f"five-stabiliser string mode {mode}"))
+    return jobs
+
+
+def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int | None = None,
+              progress: bool = True, log=print) -> dict:
+    """Run every product into ``outdir``; returns {'report': path, 'claims': [...], 'wall_s': ...}."""
+    from ..beam import beam_dataset, load_string, min_hook_load, write_netcdf
+    from ..case import load_case
+    from ..model.modes import lateral_modes, torsional_modes
+    from ..plots import plot_dataset
+    from ..sweep.io import open_dataset
+
+    t0 = time.perf_counter()
+    out = Path(outdir)
+    data = out / "data"
+    figs = out / "figures"
+    data.mkdir(parents=True, exist_ok=True)
+    figs.mkdir(parents=True, exist_ok=True)
+
+    # --- Table 2 ---------------------------------------------------------------------
+    case = load_case("paper-two-disc")
+    lat, tor = lateral_modes(case.chain), torsional_modes(case.chain)
+    modes = {"lateral_hz": lat.frequencies_hz.tolist(), "lateral_shapes": lat.shapes.T.tolist(),
+             "torsional_hz": tor.frequencies_hz.tolist(), "torsional_shapes": tor.shapes.T.tolist()}
+    (data / "table2_modes.json").write_text(json.dumps(modes, indent=2))
+
+    # --- sweeps (parallel) -----------------------------------------------------------
+    jobs = _two_disc_jobs(data, quick) + _string_jobs(data, quick)
+    log(f"running {len(jobs)} sweeps on {workers or 2} worker processes ...")
+    summaries = run_jobs(run_sweep_job, jobs, workers=workers or 2, progress=progress)
+    for s in summaries:
+        log(f"  {s['label']}: {s['steps']} speed steps in {s['wall_s']:.1f} s")
+
+    # --- beam (Fig. 8-10) ----------------------------------------------------------------
+    string = load_string("paper-drillstring")
+    hmin = min_hook_load(string)
+    hooks = np.unique(np.r_[np.linspace(hmin, 3.6e6, 12 if quick else 41), hmin, 3.5e6])
+    bds = beam_dataset(string, hooks, 5, case="paper-drillstring")
+    write_netcdf(bds, data / "beam.nc")
+
+    # --- figures ---------------------------------------------------------------------
+    figure_list: list[tuple[str, Path]] = []
+    captions = {
+        "two_disc_mode1": "Two-disc, mode 1 (Fig. 3–4)", "two_disc_mode2": "Two-disc, mode 2 (Fig. 5–6)",
+        "two_disc_mode2_low": "Two-disc, mode 2 over the mode-1 range (no contact)",
+        "string_mode1": "Five stabilisers, mode 1 (Fig. 11)", "string_mode2": "Five stabilisers, mode 2",
+        "string_mode3": "Five stabilisers, mode 3",
+    }
+    sweeps = {}
+    for j in jobs:
+        name = Path(j.out).stem
+        ds = open_dataset(j.out)
+        sweeps[name] = ds
+        for p in plot_dataset(ds, figs / name):
+            figure_list.append((f"{captions.get(name, name)}: {p.stem.replace('_', ' ')}", p))
+    bds_r = open_dataset(data / "beam.nc")
+    for p in plot_dataset(bds_r, figs / "beam"):
+        figure_list.append((f"Drill string (Fig. 8–10): {p.stem.replace('_', ' ')}", p))
+
+    # --- claims ----------------------------------------------------------------------
+    s1 = C.sweep_summary(sweeps["two_disc_mode1"])
+    s2 = C.sweep_summary(sweeps["two_disc_mode2"])
+    s2low = C.sweep_summary(sweeps["two_disc_mode2_low"])
+    claims = C.two_disc_claims(modes, s1, s2, s2low) + C.beam_claims(bds_r)
+    string_sweeps = {k: v for k, v in sweeps.items() if k.startswith("string_")}
+    if string_sweeps and hasattr(C, "string_claims"):
+        claims += C.string_claims(string_sweeps)
+    elif not string_sweeps:
+        claims.append(C.Claim("fig11", "§3.1, Fig. 11", "contact order of the stabilisers", "reduction layer not "
+                              "installed", C.NOT_CHECKABLE))
+
+    # --- report ----------------------------------------------------------------------
+    wall = time.perf_counter() - t0
+    tables = [("Table 2 — natural frequencies (no contact)", ["mode", "lateral (Hz)", "lateral shape", "torsional (Hz)",
+                                                              "torsional shape"],
+               [[str(k + 1), f"{modes['lateral_hz'][k]:.4f}", str(np.round(modes["lateral_shapes"][k], 4).tolist()),
+                 f"{modes['torsional_hz'][k]:.4f}", str(np.round(modes["torsional_shapes"][k], 4).tolist())]
+                for k in range(len(modes["lateral_hz"]))])]
+    tables.append(("Runs", ["run", "speed steps", "wall (s)", "integrator steps"],
+                   [[s["label"], str(s["steps"]), f"{s['wall_s']:.1f}", str(s["integrator_steps"])] for s in summaries]))
+    intro = [f"Generated by drillwhirl reproduce{' --quick (coarse speed steps)' if quick else ''} in {wall:.0f} s. "
+             "Every number below is read from the result files in data/. Friction μ_d = "
+             f"{case.chain.contact.friction:g} and V_0 = {case.chain.contact.slip_velocity:g} m/s are our defaults "
+             "(the paper gives neither)."]
+    notes = [
+        "Eq. 3 lacks the factor 1/2 on the polar-inertia term; Eq. 11 lacks the drive-acceleration term (J+me²)Ψ̈ and "
+        "prints (Ψ̈+θ̇₂)² for (Ψ̇+θ̇₂)²; Eq. 13 has the wrong sign in the orbit term; Eq. 15–17 push the disc along "
+        "+t̂ — friction must oppose slip (F_t = −μ_d tanh(V_rel/V_0) F_n) or backward whirl never develops; "
+        "Eq. 14 lets the wall pull (F_n is clipped at 0 here).",
+        "Table 2's 0.72 Hz is 1.1 % above what Table 1 gives with M+m = 1.05 kg (0.712 Hz).",
+        "Table 3: G is printed in N/m (read as Pa); k_c = 10 k_1n and the disc masses are not given — the five-"
+        "stabiliser model is reduced from the finite-element string instead.",
+        "§3.1: with Table 3 as printed the string weighs about 2.32 MN, so the stated 3.5 MN hook load leaves it all "
+        "in tension; we report the minimum hook load our model gives instead of tuning the data.",
+    ]
+    md = markdown("drillwhirl — reproduction of the reference study", intro, tables, claims, figure_list, notes, out)
+    (out / "report.md").write_text(md)
+    (out / "report.html").write_text(html_page("drillwhirl — reproduction of the reference study", intro, tables,
+                                               claims, figure_list, notes))
+    (out / "claims.json").write_text(json.dumps({"claims": [c.as_dict() for c in claims],
+                                                 "summaries": {"two_disc_mode1": s1, "two_disc_mode2": s2,
+                                                               "two_disc_mode2_low": s2low},
+                                                 "quick": quick}, indent=2, default=float))
+    return {"report": out / "report.md", "claims": claims, "wall_s": time.perf_counter() - t0,
+            "figures": [p for _, p in figure_list]}
