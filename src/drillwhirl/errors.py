@@ -49,3 +49,8 @@ class DivergenceError(DrillwhirlError, RuntimeError):
 
 class StabilityError(DrillwhirlError, ValueError):
     """A fixed time step above the explicit stability limit of the model."""
+
+
+class DrillwhirlWarning(UserWarning):
+    """A legal but suspicious input (e.g. a step that barely resolves the wall mode, a
+    dwell too short for the spectral resolution).  The CLI prints it as one line."""

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import shutil
 from pathlib import Path
 
 import click
@@ -111,13 +112,15 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
 @click.option("--save-samples-per-s", type=float, default=None, help="Rate of the saved time series (Hz).")
 @click.option("--hook-load", default=None, help="Hook load of a string case (N, kN, MN).")
 @click.option("--stabilisers", type=int, default=None, help="Number of stabilisers of a string case.")
-@click.option("--checkpoint", default=None, help="Checkpoint file (default: OUT + '.ckpt').")
+@click.option("--checkpoint", default=None, help="Checkpoint folder (default: OUT + '.ckpt').")
 @click.option("--resume", is_flag=True, help="Continue an interrupted run from its checkpoint.")
 @click.option("--allow-unstable-dt", is_flag=True, help="Skip the explicit stability check (for experiments).")
+@click.option("--adapt-dt", is_flag=True, help="Replace an unstable --dt by the automatic step instead of refusing.")
 @click.option("--progress/--no-progress", default=True, help="Show a progress bar.")
 @click.option("--out", required=True, help="Result file (netCDF, .nc).")
 def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, method, rtol, samples_per_s,
-          save_samples_per_s, hook_load, stabilisers, checkpoint, resume, allow_unstable_dt, progress, out) -> None:
+          save_samples_per_s, hook_load, stabilisers, checkpoint, resume, allow_unstable_dt, adapt_dt, progress,
+          out) -> None:
     """Run a stepped speed sweep (run-up, run-down) and write the result Dataset."""
     from ..case import load_case
     from ..errors import DivergenceError
@@ -144,7 +147,8 @@ def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, metho
                 "save_samples_per_s": save_samples_per_s}
     try:
         ds = run_case_sweep(c, excite_mode=excite_mode, spec=spec, run_over=run_over, hook_load_n=h,
-                            stabilisers=stabilisers, allow_unstable=allow_unstable_dt, progress=progress,
+                            stabilisers=stabilisers, allow_unstable=allow_unstable_dt, adapt_dt=adapt_dt,
+                            progress=progress,
                             checkpoint=ckpt, resume=resume)
     except DivergenceError as exc:
         if getattr(exc, "partial", None) is not None:
@@ -153,8 +157,8 @@ def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, metho
             exc.args = (f"{exc} -- the {exc.partial.attrs['completed_steps']} finished steps are in {part}",)
         raise
     write_dataset(ds, outp)
-    if os.path.exists(ckpt):
-        os.remove(ckpt)
+    if os.path.isdir(ckpt):
+        shutil.rmtree(ckpt)
     n_up = int((ds.direction.values == "up").sum())
     click.echo(f"wrote {outp}: {ds.sizes['step']} steps ({n_up} up), {ds.sizes['disc']} discs, "
                f"{ds.attrs.get('solver_accepted_steps', 0)} integrator steps")

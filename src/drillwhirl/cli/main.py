@@ -7,14 +7,23 @@ line on stderr with exit status 2 -- never a traceback.
 from __future__ import annotations
 
 import sys
+import warnings
 
 import click
 
-from ..errors import DrillwhirlError
+from ..errors import DrillwhirlError, DrillwhirlWarning
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    if issubclass(category, DrillwhirlWarning):
+        click.echo(f"warning: {message}", err=True)
+    else:  # other libraries' warnings stay out of the user's way
+        pass
 
 
 class _Group(click.Group):
     def invoke(self, ctx):
+        warnings.showwarning = _show_warning
         try:
             return super().invoke(ctx)
         except DrillwhirlError as exc:

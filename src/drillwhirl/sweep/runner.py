@@ -132,47 +132,66 @@ class SweepState:
         self.other_work: list[float] = []
 
     # -- checkpoint I/O ---------------------------------------------------------------
+    # A checkpoint is a folder: one small file per completed step (its reductions,
+    # spectra and decimated series) and ``state.npz`` (where to continue).  Both are
+    # written under a temporary name and renamed, so the folder is always consistent;
+    # the cost per step does not grow with the length of the run.
+    def _step_payload(self, k: int) -> dict:
+        out = {"row_" + key: np.asarray(v[k]) for key, v in self.rows.items()}
+        out["spec_x"] = np.asarray(self.spec_x[k])
+        out["spec_z"] = np.asarray(self.spec_z[k])
+        for key, v in self.ts.items():
+            out["ts_" + key] = np.asarray(v[k])
+        out["extra"] = np.array([self.step_wall[k], self.friction_work[k], self.other_work[k]])
+        return out
+
     def save(self, path: str, config_hash: str) -> None:
-        arrays = {"u": self.u, "scalars": np.array([self.next_step, self.t, self.psi]),
-                  "step_wall": np.array(self.step_wall), "friction_work": np.array(self.friction_work),
-                  "other_work": np.array(self.other_work)}
-        for k, v in self.rows.items():
-            arrays["row_" + k] = np.array(v)
-        arrays["spec_x"] = np.array(self.spec_x)
-        arrays["spec_z"] = np.array(self.spec_z)
-        for k, v in self.ts.items():
-            arrays["ts_" + k] = np.concatenate(v) if v else np.zeros(0)
+        os.makedirs(path, exist_ok=True)
+        k = self.next_step - 1
+        if k >= 0:
+            _atomic_npz(os.path.join(path, f"step_{k:06d}.npz"), self._step_payload(k))
         meta = json.dumps({"config_hash": config_hash, "stats": self.stats})
-        arrays["meta"] = np.frombuffer(meta.encode(), dtype=np.uint8)
-        tmp = f"{path}.tmp-{os.getpid()}"
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **arrays)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
+        _atomic_npz(os.path.join(path, "state.npz"),
+                    {"u": self.u, "scalars": np.array([self.next_step, self.t, self.psi]),
+                     "meta": np.frombuffer(meta.encode(), dtype=np.uint8)})
 
     @classmethod
-    def load(cls, path: str, n_disc: int, n_state: int, config_hash: str) -> "SweepState":
-        with np.load(path) as z:
+    def load(cls, path: str, n_disc: int, n_state: int, config_hash: str) -> "SweepState | None":
+        sp = os.path.join(path, "state.npz")
+        if not os.path.isfile(sp):
+            return None
+        with np.load(sp) as z:
             meta = json.loads(bytes(z["meta"]).decode())
             if meta["config_hash"] != config_hash:
-                raise InputError("--resume", path, "the checkpoint belongs to a different case or options")
+                raise InputError("--resume", path, "the checkpoint belongs to a different case or options; "
+                                 "remove it or run without --resume")
             st = cls(n_disc, n_state)
             st.u = z["u"].copy()
             nxt, st.t, st.psi = z["scalars"]
             st.next_step = int(nxt)
-            st.step_wall = list(z["step_wall"])
-            st.friction_work = list(z["friction_work"])
-            st.other_work = list(z["other_work"])
-            for k in STEP_VARS:
-                st.rows[k] = list(z["row_" + k])
-            st.spec_x = list(z["spec_x"])
-            st.spec_z = list(z["spec_z"])
-            for k in st.ts:
-                a = z["ts_" + k]
-                st.ts[k] = [a] if a.size else []
             st.stats = meta["stats"]
+        for k in range(st.next_step):
+            with np.load(os.path.join(path, f"step_{k:06d}.npz")) as z:
+                for key in st.rows:
+                    st.rows[key].append(z["row_" + key].copy())
+                st.spec_x.append(z["spec_x"].copy())
+                st.spec_z.append(z["spec_z"].copy())
+                for key in st.ts:
+                    st.ts[key].append(z["ts_" + key].copy())
+                w, fw, ow = z["extra"]
+                st.step_wall.append(float(w))
+                st.friction_work.append(float(fw))
+                st.other_work.append(float(ow))
         return st
+
+
+def _atomic_npz(path: str, arrays: dict) -> None:
+    tmp = f"{path}.tmp-{os.getpid()}"
+    with open(tmp, "wb") as fh:
+        np.savez(fh, **arrays)
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)
 
 
 def _drive_at(t, t0, psi0, om0, alpha):
@@ -196,7 +215,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
         True shows a progress bar (speed, step k of n, contact state); a callable is
         called as ``progress(k, n, step, contact_fraction)`` after each step.
     checkpoint : str, optional
-        Path of a checkpoint written after every completed step.
+        Folder of the checkpoint written after every completed step.
     resume : bool
         Continue from ``checkpoint`` if it exists (and belongs to the same inputs).
     u0 : ndarray, optional
@@ -221,7 +240,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
     u0 = np.asarray(u0, dtype=float)
     chash = _config_hash(chain, steps, options, u0)
     state = None
-    if resume and checkpoint and os.path.exists(checkpoint):
+    if resume and checkpoint and os.path.isdir(checkpoint):
         state = SweepState.load(checkpoint, n, u0.size, chash)
     if state is None:
         state = SweepState(n, u0.size)
