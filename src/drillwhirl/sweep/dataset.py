@@ -132,4 +132,7 @@ def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str
         ds.attrs["solver_" + k] = v
     if case_attrs:
         ds.attrs.update(case_attrs)
+    from ..regime.classify import add_regimes  # regime(step, disc) and bending indicators
+
+    ds = add_regimes(ds)
     return ds

@@ -1,0 +1,111 @@
+"""``drillwhirl map``: the driller's operating map (rotary speed × hook load or a case
+parameter), one constant-speed run per cell, on Dask worker processes."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+
+from ..errors import InputError
+
+
+def _map_out(out: str) -> Path:
+    p = Path(out)
+    if p.exists() and p.is_dir():
+        raise InputError("--out", out, "a file path (MAP.nc), not a directory")
+    if p.suffix not in (".nc", ".nc4"):
+        raise InputError("--out", out, "a netCDF file name ending in .nc")
+    return p
+
+
+def _positive_int(text, field: str) -> int | None:
+    if text is None:
+        return None
+    try:
+        v = int(str(text))
+    except ValueError:
+        raise InputError(field, text, "an integer >= 1") from None
+    if v < 1:
+        raise InputError(field, text, "an integer >= 1")
+    return v
+
+
+@click.command("map")
+@click.argument("case_name", metavar="CASE")
+@click.option("--speeds", required=True, help="Rotary speeds START:STOP:COUNT (Hz or rpm, e.g. 0.05:0.3:26, 1rpm:3rpm:5).")
+@click.option("--hook-loads", default=None, help="Hook loads START:STOP:COUNT of a string case (N, kN, MN, e.g. 2MN:3.5MN:20).")
+@click.option("--param", default=None, help="NAME=START:STOP:COUNT, NAME one of: unbalance, friction, contact_stiffness, "
+                                            "contact_damping, slip_velocity, clearance, lateral_damping, torsional_damping.")
+@click.option("--dwell", default=None, help="Simulated time per cell (s); default max(1000 s, 20/lowest speed).")
+@click.option("--initial", default="quiescent", help="Start of every cell: quiescent (default) or backward-whirl.")
+@click.option("--workers", default=None, help="Worker processes of the local Dask cluster (default: one per core).")
+@click.option("--scheduler", default=None, help="Address of a running Dask scheduler (e.g. tcp://host:8786).")
+@click.option("--serial", is_flag=True, help="Run the cells one after another in this process (no Dask).")
+@click.option("--hook-load", default=None, help="Hook load of a string case for a --param map (N, kN, MN).")
+@click.option("--stabilisers", default=None, help="Number of stabilisers of a string case (default 5).")
+@click.option("--excite-mode", default=None, help="Tune the unbalance to this lateral mode.")
+@click.option("--dt", default=None, help="Time step of rk4 (s); default: auto per cell.")
+@click.option("--progress/--no-progress", default=True, help="Show a progress bar counting cells.")
+@click.option("--out", required=True, help="Map file (netCDF, .nc); finished cells are kept in OUT.cells/.")
+def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, scheduler, serial, hook_load, stabilisers,
+            excite_mode, dt, progress, out) -> None:
+    """Compute a regime map over rotary speed × hook load (string cases) or × a case
+    parameter, resuming from OUT.cells/ if it was interrupted."""
+    from ..case import load_case
+    from ..model.initial import KINDS
+    from ..sweep.io import write_dataset
+    from ..units import parse_quantity
+    from ..map.analysis import backward_speed_range
+    from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
+    from ..map.run import MapSpec, cells_path, run_map
+
+    outp = _map_out(out)
+    if (hook_loads is None) == (param is None):
+        raise InputError("--hook-loads/--param", hook_loads or param, "exactly one of --hook-loads START:STOP:COUNT "
+                                                                      "or --param NAME=START:STOP:COUNT")
+    sp = parse_speeds(speeds, "--speeds")
+    if hook_loads is not None:
+        p = PARAMETERS["hook_load"]
+        values = parse_values(p, hook_loads, "--hook-loads")
+    else:
+        p, values = parse_param_option(param, "--param")
+        if p.name == "hook_load":
+            raise InputError("--param", param, "use --hook-loads for hook loads")
+    if initial not in KINDS:
+        raise InputError("--initial", initial, f"one of {', '.join(KINDS)}")
+    n_workers = _positive_int(workers, "--workers")
+    if serial and (n_workers is not None or scheduler):
+        raise InputError("--serial", True, "not together with --workers or --scheduler")
+    if n_workers is not None and scheduler:
+        raise InputError("--workers", workers, "not together with --scheduler (the cluster has its own workers)")
+    dwell_s = None if dwell is None else parse_time(dwell, "--dwell")
+    hook = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
+    if hook is not None and p.name == "hook_load":
+        raise InputError("--hook-load", hook_load, "only with --param (the map already varies the hook load)")
+    dt_s = None if dt is None else parse_time(dt, "--dt")
+    n_stab = _positive_int(stabilisers, "--stabilisers")
+    mode = _positive_int(excite_mode, "--excite-mode")
+    case = load_case(case_name)
+    spec = MapSpec(case=case, speeds_hz=tuple(float(v) for v in sp), parameter=p.name,
+                   values=tuple(float(v) for v in values), dwell_s=dwell_s, initial=initial, hook_load_n=hook,
+                   stabilisers=n_stab, excite_mode=mode, run={"dt_s": dt_s})
+    cells = cells_path(outp)
+    ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress)
+    write_dataset(ds, outp)
+    import json
+
+    prov = json.loads(ds.attrs["provenance_json"])
+    n_safe = int(ds["safe"].values.sum())
+    click.echo(f"wrote {outp}: {sp.size} speeds x {values.size} {p.name} = {ds.attrs['n_cells']} cells "
+               f"({prov['computed']} computed, {prov['reused']} reused, {prov.get('workers', 1)} worker(s)); "
+               f"{n_safe} safe cells; cells kept in {cells}")
+    rng = backward_speed_range(ds)
+    lo = rng["backward_lowest_speed_hz"].values
+    if (lo == lo).any():
+        click.echo(f"backward whirl from {float(lo[lo == lo].min()):.4g} Hz "
+                   f"(lowest speed with backward whirl at any disc)")
+    else:
+        click.echo("no backward whirl anywhere on the map")
+
+
+COMMANDS = [map_cmd]
