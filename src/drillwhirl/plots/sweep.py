@@ -144,4 +144,8 @@ def plot_sweep(ds, outdir: Path) -> list[Path]:
         paths.append(plot_waterfall(ds, "down", outdir / "waterfall_down.png"))
         paths.append(plot_waterfall_full(ds, outdir / "waterfall_full.png"))
     paths.append(plot_peaks(ds, outdir / "peaks.png"))
+    if ds.attrs.get("case_kind") == "string":
+        from .string import plot_fig11
+
+        paths.append(plot_fig11(ds, outdir / "fig11.png"))
     return paths
