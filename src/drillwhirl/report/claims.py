@@ -165,3 +165,53 @@ def beam_claims(bds) -> list[Claim]:
                      REPRODUCED if moves else DIFFERING, {"antinode_first_m": float(zpk[sel][0]),
                                                          "antinode_last_m": float(zpk[sel][-1])}))
     return out
+
+
+def _regime_name(ds, code: int) -> str:
+    meanings = str(ds.regime.attrs.get("flag_meanings", "")).split()
+    values = [int(v) for v in np.atleast_1d(ds.regime.attrs.get("flag_values", []))]
+    return meanings[values.index(code)] if code in values else str(code)
+
+
+def string_claims(sweeps: dict, string_modes: dict) -> list[Claim]:
+    """Fig. 11: which stabiliser touches first, against the excited mode shape."""
+    out = []
+    shapes = np.asarray(string_modes["lateral_shapes"])
+    for name in sorted(sweeps):
+        ds = sweeps[name]
+        mode = int(ds.attrs.get("excite_mode", 1))
+        if "contact_order" not in ds:
+            continue
+        order = ds.contact_order.values
+        on_t = ds.contact_onset_time_s.values
+        on_f = ds.contact_onset_speed_hz.values
+        depth = np.asarray(ds.attrs.get("stabiliser_depths_m", np.arange(ds.sizes["disc"])), dtype=float)
+        touched = np.isfinite(on_t)
+        last = ds.sizes["step"] - 1
+        reg = [_regime_name(ds, int(c)) for c in ds.regime.values[last]] if "regime" in ds else []
+        if not touched.any():
+            out.append(Claim(f"fig11_mode{mode}", "§3.1, Fig. 11", f"mode {mode}: contact order of the stabilisers",
+                             f"no stabiliser reaches the wall up to {ds.speed_hz.values.max():g} Hz", NOT_CHECKABLE))
+            continue
+        first = int(np.nanargmin(np.where(touched, on_t, np.inf)))
+        amp = np.abs(shapes[mode - 1]) if mode - 1 < len(shapes) else np.full(ds.sizes["disc"], np.nan)
+        biggest = int(np.argmax(amp))
+        seq = ", ".join(f"stabiliser {i + 1} ({depth[i]:.0f} m) at {on_f[i]:.3g} Hz"
+                        for i in np.argsort(np.where(touched, on_t, np.inf)) if touched[i])
+        simultaneous = bool(np.ptp(on_t[touched]) == 0) if touched.sum() > 1 else True
+        ok = (first == biggest) and not simultaneous
+        out.append(Claim(f"fig11_mode{mode}", "§3.1, Fig. 11",
+                         f"mode {mode}: contact is not initiated at the same instant at all stabilisers; the one "
+                         "that touches first follows the excited mode shape (largest deflection)",
+                         f"order: {seq}; largest mode-{mode} amplitude at stabiliser {biggest + 1} "
+                         f"({depth[biggest]:.0f} m); regime at {ds.speed_hz.values[last]:g} Hz: {', '.join(reg)}",
+                         REPRODUCED if ok else DIFFERING,
+                         {"first": first + 1, "largest_amplitude": biggest + 1, "onset_speed_hz": on_f.tolist(),
+                          "order": order.tolist()}))
+        if mode == 1:
+            collar = depth >= 150.0
+            out.append(Claim("fig11_collar", "§3.1", "the first contact happens in the drill-collar section, where "
+                             "the buckled string deflects most",
+                             f"first contact at {depth[first]:.0f} m ({'collar' if collar[first] else 'pipe'})",
+                             REPRODUCED if collar[first] else DIFFERING, {"first_depth_m": float(depth[first])}))
+    return out

@@ -117,8 +117,17 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     s2low = C.sweep_summary(sweeps["two_disc_mode2_low"])
     claims = C.two_disc_claims(modes, s1, s2, s2low) + C.beam_claims(bds_r)
     string_sweeps = {k: v for k, v in sweeps.items() if k.startswith("string_")}
-    if string_sweeps and hasattr(C, "string_claims"):
-        claims += C.string_claims(string_sweeps)
+    if string_sweeps:
+        from ..model.modes import lateral_modes as _lm
+        from ..sweep.study import case_chain
+
+        sc = load_case("paper-drillstring")
+        chain_s, _ = case_chain(sc)
+        sm = _lm(chain_s)
+        smodes = {"lateral_hz": sm.frequencies_hz.tolist(), "lateral_shapes": sm.shapes.T.tolist(),
+                  "hook_load_n": sc.hook_load_n}
+        (data / "string_modes.json").write_text(json.dumps(smodes, indent=2))
+        claims += C.string_claims(string_sweeps, smodes)
     elif not string_sweeps:
         claims.append(C.Claim("fig11", "§3.1, Fig. 11", "contact order of the stabilisers", "reduction layer not "
                               "installed", C.NOT_CHECKABLE))

@@ -291,10 +291,9 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             ang = np.unwrap(np.arctan2(ys, xs), axis=0)
             T_an = tr.t[sl][-1] - tr.t[sl][0]
             whirl = (ang[-1] - ang[0]) / (TWO_PI * T_an) if T_an > 0 else np.full(n, np.nan)
-            slip = np.where(incontact, np.abs(obs["vrel"][sl]), np.nan)
-            with np.errstate(invalid="ignore"):
-                slip_mean = np.where(incontact.any(axis=0), np.nanmean(np.where(incontact, slip, np.nan), axis=0)
-                                     if incontact.any() else np.nan, np.nan)
+            n_in = incontact.sum(axis=0)
+            slip_sum = np.where(incontact, np.abs(obs["vrel"][sl]), 0.0).sum(axis=0)
+            slip_mean = np.where(n_in > 0, slip_sum / np.maximum(n_in, 1), np.nan)
             spin = obs["spin"][sl] / TWO_PI
             fpow = obs["ft"] * obs["vrel"]
             row = {
