@@ -63,7 +63,7 @@ def test_report_numbers_equal_the_datasets(quick):
             if isinstance(v, float) and np.isnan(v):
                 assert np.isnan(used[k]), (name, k)
             else:
-                assert np.allclose(used[k], v, rtol=0, atol=0), (name, k, used[k], v)
+                assert np.array_equal(np.asarray(used[k], float), np.asarray(v, float), equal_nan=True), (name, k)
     claims = {c["key"]: c for c in rep["claims"]}
     s1 = rep["summaries"]["two_disc_mode1"]
     assert claims["m1_onset"]["values"]["onset_speed_hz"] == s1["onset_speed_hz"]
