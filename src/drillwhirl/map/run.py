@@ -140,33 +140,54 @@ def _reduced(case, excite_mode, hook, stabilisers) -> tuple[DiscChain, dict]:
         raise InputError("CASE", case.name, f"string cases need the reduction drillwhirl.reduce ({exc})") from None
 
 
-def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict]:
-    """The disc chain of every parameter value (one reduction per hook load)."""
+#: Reduction attrs that do not depend on the hook load (kept as map attrs).
+_STRING_ATTRS = ("case_kind", "reduction_form", "geometric_stiffness", "min_hook_load_n", "string_weight_n",
+                 "fe_elements", "stabiliser_count", "stabiliser_depths_rule", "wall_stiffness_source",
+                 "modelling_choices", "excite_mode")
+#: Per-hook-load reduction attrs stored as map variables over the parameter.
+_STRING_VARS = {"weight_on_bit_n": ("N", "weight on bit (string weight - hook load)"),
+                "neutral_point_m": ("m", "depth of the neutral point (zero axial force)"),
+                "hook_load_over_min": ("1", "hook load / minimum hook load")}
+
+
+def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
+    """The disc chain of every parameter value (one reduction per hook load), the map attrs
+    and per-value variables of string cases ({name: array over the values})."""
     case = spec.case
     p = spec.param
     if p.string_only and case.kind != "string":
         raise InputError("--hook-loads", list(spec.values), f"a hook load needs a drill-string case; {case.name} is a "
                                                              "disc chain (use --param NAME=... instead)")
-    chains = []
-    attrs: dict = {}
+    chains, per = [], []
     if p.name == "hook_load":
         for v in spec.values:
-            ch, attrs = _reduced(case, spec.excite_mode, float(v), spec.stabilisers)
+            ch, a = _reduced(case, spec.excite_mode, float(v), spec.stabilisers)
             chains.append(ch)
+            per.append(a)
     else:
         hook = spec.hook_load_n if spec.hook_load_n is not None else getattr(case, "hook_load_n", None)
-        base, attrs = _reduced(case, spec.excite_mode, hook if case.kind == "string" else None, spec.stabilisers)
-        if case.kind == "string" and hook is not None:
-            attrs = dict(attrs, map_hook_load_n=float(hook))
+        base, a = _reduced(case, spec.excite_mode, hook if case.kind == "string" else None, spec.stabilisers)
         chains = [p.apply(base, float(v)) for v in spec.values]
+        per = [a] * len(chains)
     n = {c.n for c in chains}
     if len(n) != 1:
         raise InputError("--param", spec.parameter, "values that keep the number of discs")
-    return chains, {k: v for k, v in attrs.items() if isinstance(v, (str, int, float)) and not isinstance(v, bool)}
+    attrs = {k: per[0][k] for k in _STRING_ATTRS if k in per[0]}
+    if case.kind == "string" and p.name != "hook_load" and "hook_load_n" in per[0]:
+        attrs["hook_load_n"] = float(per[0]["hook_load_n"])
+    attrs = {k: (int(v) if isinstance(v, (bool, np.bool_)) else v) for k, v in attrs.items()
+             if isinstance(v, (str, int, float, np.integer, np.floating, bool, np.bool_))}
+    variables = {}
+    if case.kind == "string":
+        for k in _STRING_VARS:
+            if all(k in a for a in per):
+                variables[k] = np.array([float(a[k]) for a in per])
+    return chains, attrs, variables
 
 
-def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict]:
-    """Every cell of the map (speed-major order), checked before anything runs.
+def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict, dict]:
+    """Every cell of the map (speed-major order), the chains, map attrs and per-value
+    variables (see :func:`map_chains`), checked before anything runs.
 
     Raises InputError / StabilityError for bad input (no cell is computed then)."""
     from ..case.case import run_options
@@ -186,7 +207,7 @@ def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict]:
     dwell = spec.dwell()
     if not (math.isfinite(dwell) and dwell > 0):
         raise InputError("--dwell", dwell, "a duration > 0 s")
-    chains, attrs = map_chains(spec)
+    chains, attrs, variables = map_chains(spec)
     run = spec.run_table()
     tasks = []
     for i, sp in enumerate(speeds):
@@ -200,7 +221,7 @@ def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict]:
             if opts.solver.method == "rk4":
                 check_time_step(ch, dt, float(sp))
             tasks.append(make_task(i, j, float(sp), float(v), ch, opts, dwell))
-    return tasks, chains, attrs
+    return tasks, chains, attrs, variables
 
 
 # ------------------------------------------------------------------------- execution
@@ -223,6 +244,25 @@ def open_client(workers: int | None = None, scheduler: str | None = None, n_cell
     cluster = LocalCluster(n_workers=n, processes=True, threads_per_worker=1, dashboard_address=":0",
                            silence_logs=logging.ERROR)
     return Client(cluster), cluster
+
+
+def _warm(task: CellTask) -> float:
+    """Run a 10 s version of ``task`` so this process compiles (or loads) the kernels."""
+    from dataclasses import replace as _replace
+
+    t0 = time.perf_counter()
+    run_cell(_replace(task, dwell_s=max(10.0, 40.0 / task.options.samples_per_s)))
+    return time.perf_counter() - t0
+
+
+def warm_up(client, task: CellTask) -> dict:
+    """Compile the kernels on every worker at once before the cells are submitted (Numba
+    compiles once per process; ``cache=True`` turns most of it into a load).  Returns
+    {worker: seconds}; failures are ignored (a worker that fails here fails its cells)."""
+    try:
+        return client.run(_warm, task)
+    except Exception:      # noqa: BLE001 - best effort, the cells report real errors
+        return {}
 
 
 def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = False, workers: int | None = None,
@@ -269,6 +309,7 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
             if own:
                 client, cluster = open_client(workers, scheduler, len(unique))
             try:
+                warm_up(client, unique[0])
                 info["workers"] = len(client.scheduler_info().get("workers", {}))
                 info["scheduler"] = str(client.scheduler.address) if scheduler else "local"
                 token = uuid.uuid4().hex[:8]
@@ -298,7 +339,8 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
 
 # -------------------------------------------------------------------------- assembly
 def assemble(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], results: dict[str, dict],
-             case_attrs: dict | None = None, provenance: dict | None = None) -> xr.Dataset:
+             case_attrs: dict | None = None, provenance: dict | None = None,
+             variables: dict | None = None) -> xr.Dataset:
     """The map Dataset from the cell results (``results[key]``).
 
     Dimensions ``speed`` [Hz], ``<parameter>`` (e.g. ``hook_load`` [N]), ``disc`` and
@@ -341,6 +383,9 @@ def assemble(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], resu
     modes = np.array([lateral_modes(c).frequencies_hz for c in chains])
     data["lateral_mode_hz"] = ((pname, "mode"), modes,
                                {"units": "Hz", "long_name": "lateral natural frequency of the chain without contact"})
+    for k, v in (variables or {}).items():
+        units, long = _STRING_VARS[k]
+        data[k] = ((pname,), np.asarray(v, float), {"units": units, "long_name": long})
     data["status"] = (("speed", pname), status,
                       {"units": "1", "long_name": "cell status", "flag_values": np.array([-1, 0, 1], dtype=np.int8),
                        "flag_meanings": "missing ok diverged"})
@@ -350,9 +395,9 @@ def assemble(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], resu
     coords = {
         "speed": ("speed", np.asarray(spec.speeds_hz, float), {"units": "Hz", "long_name": "rotary (drive) speed"}),
         pname: (pname, np.asarray(spec.values, float), {"units": p.units, "long_name": p.long_name}),
-        "disc": ("disc", np.arange(n), {"long_name": "disc index (0 = top)"}),
+        "disc": ("disc", np.arange(n), {"units": "1", "long_name": "disc index (0 = top)"}),
         "disc_name": ("disc", np.array(names, dtype=object), {"long_name": "disc name"}),
-        "mode": ("mode", np.arange(1, n + 1), {"long_name": "lateral mode number"}),
+        "mode": ("mode", np.arange(1, n + 1), {"units": "1", "long_name": "lateral mode number"}),
     }
     ds = xr.Dataset(data, coords=coords)
     ds = add_regimes(ds, spec.thresholds)
@@ -437,7 +482,7 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
     """
     import tempfile
 
-    tasks, chains, case_attrs = build_tasks(spec)
+    tasks, chains, case_attrs, variables = build_tasks(spec)
     tmp = None
     if cells is None:
         tmp = tempfile.TemporaryDirectory(prefix="drillwhirl-map-")
@@ -453,7 +498,7 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
                 if r is not None:
                     results[t.key] = r
         info["cell_wall_s"] = float(sum(r["wall_s"] for r in results.values()))
-        return assemble(spec, tasks, chains, results, case_attrs, info)
+        return assemble(spec, tasks, chains, results, case_attrs, info, variables)
     finally:
         if tmp is not None:
             tmp.cleanup()

@@ -206,6 +206,18 @@ REQUIRED = ("contact_fraction", "whirl_hz", "slip_mean_m_per_s", "spin_mean_hz",
             "clearance_m")
 
 
+def _aligned(da: xr.DataArray, dims: tuple[str, ...]) -> np.ndarray:
+    """``da`` as a numpy array broadcastable against ``dims`` (its own dims reordered,
+    length-1 axes for the others); cheaper than :func:`xarray.broadcast` per step."""
+    extra = [d for d in da.dims if d not in dims]
+    if extra:
+        raise InputError("dataset", da.name, f"a variable over a subset of {dims} (it has {da.dims})")
+    own = [d for d in dims if d in da.dims]
+    v = np.asarray(da.transpose(*own).values)
+    shape = [da.sizes[d] if d in da.dims else 1 for d in dims]
+    return v.reshape(shape)
+
+
 def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.DataArray:
     """The regime (int8, CF flags) of every disc of a sweep or map Dataset.
 
@@ -216,9 +228,10 @@ def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.Da
     if missing:
         raise InputError("dataset", ", ".join(missing), "the per-step reductions of a drillwhirl run")
     dims = ds["contact_fraction"].dims
-    arrs = xr.broadcast(*(ds[k] for k in REQUIRED[:5]), _speed(ds), ds["radius_m"], ds["clearance_m"])
-    arrs = [a.transpose(*dims) for a in arrs]
-    codes = classify(*(a.values for a in arrs), thresholds=thresholds)
+    arrs = [_aligned(ds[k], dims) for k in REQUIRED[:5]]
+    arrs += [_aligned(_speed(ds), dims), _aligned(ds["radius_m"], dims), _aligned(ds["clearance_m"], dims)]
+    codes = classify(*arrs, thresholds=thresholds)
+    codes = np.broadcast_to(codes, tuple(ds["contact_fraction"].shape)).astype(np.int8)
     return xr.DataArray(codes, dims=dims, coords={k: v for k, v in ds["contact_fraction"].coords.items()},
                         attrs=regime_attrs(thresholds))
 
@@ -227,23 +240,22 @@ def add_regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> x
     """``ds`` with ``regime`` and the bending indicators ``bending_reversal_hz`` and
     ``bending_severity_m_per_s`` added (same dims as ``contact_fraction``).
 
-    A Dataset without the per-step reductions (or without steps) is returned unchanged
-    apart from empty variables of the right shape.
+    A Dataset without the per-step reductions is returned unchanged.
     """
     if any(k not in ds for k in REQUIRED):
         return ds
-    out = ds.assign(regime=regimes(ds, thresholds))
+    new = {"regime": regimes(ds, thresholds)}
     if all(k in ds for k in ("peak_hz", "peak_amplitude_m", "spin_mean_hz")):
         dims = ds["contact_fraction"].dims
-        p, a, s = (ds[k].transpose(*dims).values for k in ("peak_hz", "peak_amplitude_m", "spin_mean_hz"))
+        p, a, s = (_aligned(ds[k], dims) for k in ("peak_hz", "peak_amplitude_m", "spin_mean_hz"))
         rev, sev = bending(p, a, s)
-        out["bending_reversal_hz"] = (dims, rev, {
+        new["bending_reversal_hz"] = (dims, rev, {
             "units": "Hz", "long_name": "bending-stress reversals per second in the shaft frame, |peak_hz - spin_mean_hz| "
             "(0 for forward synchronous whirl)"})
-        out["bending_severity_m_per_s"] = (dims, sev, {
+        new["bending_severity_m_per_s"] = (dims, sev, {
             "units": "m/s", "long_name": "bending severity 2 pi a |f_whirl - f_spin|: rate of change of the deflection "
             "seen by the rotating shaft (a = full-spectrum peak amplitude)"})
-    return out
+    return ds.assign(new)
 
 
 def regime_counts(codes) -> dict[str, int]:
