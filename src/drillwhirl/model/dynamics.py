@@ -441,6 +441,10 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     from ..integrate.solve import Problem
 
     args = pack(chain, max_radius_factor)
+    # Not ``cacheable``: Numba keys a cached kernel on the *types* of its callable
+    # arguments, and a dispatcher type compares by object identity, so an entry made in
+    # one process never matches in the next (every process compiles and appends an entry)
+    # and saving the index fails ("underlying object has vanished") once a rebuilt
+    # dispatcher of an old entry is gone.  The uncached twins compile in ~2 s per method.
     return Problem(rhs=rhs, switch=switch, guard=guard, args=args, n_switch=chain.n,
-                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
-                   cacheable=True)
+                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n))
