@@ -107,6 +107,13 @@ def _guides(ax, ds, p, yvals, xs_e, ys_e) -> None:
     lim = f[:, 0] * ratio
     if np.any((lim >= xlo) & (lim <= xhi)):
         ax.plot(lim, y, "k:", lw=1.0)
+    if "weight_on_bit_n" in ds and ds["weight_on_bit_n"].dims == (p,) and yvals.size > 1:
+        wob = ds["weight_on_bit_n"].values
+        if wob.min() < 0 < wob.max():                  # hook load = string weight: bit off bottom above
+            order = np.argsort(wob)
+            y0 = float(np.interp(0.0, wob[order], yvals[order]))
+            ax.axhline(y0, color="k", ls="-.", lw=0.8)
+            ax.text(xlo, y0, " WOB = 0", fontsize=6, va="bottom")
     ax.set_xlim(xlo, xhi)
     ax.set_ylim(ys_e[0], ys_e[-1])
 

@@ -1,0 +1,117 @@
+"""Speed of operating maps on Dask (issue 6).
+
+(a) Cells per second with one and with two local worker processes (and serially in this
+    process), on the same cells: the paper's two-disc model, 8 speeds x 5 unbalances =
+    40 cells of 1000 s.  The clusters are started and warmed up (kernels compiled or
+    loaded from the Numba cache) before the clock starts, so the figures are the steady
+    throughput; the scaling is cells/s(2 workers) / cells/s(1 worker).
+(b) The 20 x 20 rotary speed x hook load map of the five-stabiliser string (preset
+    paper-drillstring, 0.005-0.1 Hz x 2.06-3.5 MN, default dwell 4000 s) on a new
+    LocalCluster of two workers, timed end to end (reduction, cluster start, warm-up,
+    400 cells, assembly), as ``drillwhirl map`` does it.
+
+    python benchmarks/bench_map.py [--skip-a] [--skip-b] [--out DIR] [--json FILE]
+
+On a shared machine the load of other processes lowers both figures; the load average
+is printed with them.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+import time
+
+import numpy as np
+
+
+def _load() -> str:
+    try:
+        return " ".join(f"{v:.2f}" for v in os.getloadavg())
+    except OSError:
+        return "n/a"
+
+
+def part_a(tmp: str) -> dict:
+    from drillwhirl.case import load_case
+    from drillwhirl.map import CellStore, MapSpec, build_tasks, compute_cells
+    from drillwhirl.map.run import open_client, warm_up
+
+    spec = MapSpec(case=load_case("paper-two-disc"), speeds_hz=tuple(np.linspace(0.1, 0.24, 8)),
+                   parameter="unbalance", values=tuple(np.linspace(0.5, 2.5, 5)), dwell_s=1000.0)
+    tasks = build_tasks(spec)[0]
+    out = {"cells": len(tasks), "dwell_s": 1000.0}
+    # serial reference (after one warm-up cell in this process)
+    from drillwhirl.map.run import _warm
+
+    _warm(tasks[0])
+    t0 = time.perf_counter()
+    compute_cells(tasks, CellStore(os.path.join(tmp, "serial")), serial=True)
+    out["serial_cells_per_s"] = len(tasks) / (time.perf_counter() - t0)
+    for w in (1, 2):
+        client, cluster = open_client(workers=w)
+        try:
+            warm_up(client, tasks[0])
+            t0 = time.perf_counter()
+            info = compute_cells(tasks, CellStore(os.path.join(tmp, f"w{w}")), client=client)
+            dt = time.perf_counter() - t0
+            assert info["computed"] == len(tasks) and info["workers"] == w
+            out[f"workers_{w}_cells_per_s"] = len(tasks) / dt
+        finally:
+            client.close()
+            cluster.close()
+    out["scaling_2_over_1"] = out["workers_2_cells_per_s"] / out["workers_1_cells_per_s"]
+    out["load_average"] = _load()
+    return out
+
+
+def part_b(tmp: str, outdir: str | None) -> dict:
+    from drillwhirl.case import load_case
+    from drillwhirl.map import MapSpec, backward_speed_range, run_map
+    from drillwhirl.sweep.io import write_dataset
+
+    spec = MapSpec(case=load_case("paper-drillstring"), speeds_hz=tuple(np.linspace(0.005, 0.1, 20)),
+                   parameter="hook_load", values=tuple(np.linspace(2.06e6, 3.5e6, 20)))
+    t0 = time.perf_counter()
+    ds = run_map(spec, os.path.join(tmp, "string.cells"), workers=2, progress=True)
+    wall = time.perf_counter() - t0
+    prov = json.loads(ds.attrs["provenance_json"])
+    if outdir:
+        write_dataset(ds, os.path.join(outdir, "bench_string_map.nc"))
+    rng = backward_speed_range(ds)
+    return {"cells": int(ds.attrs["n_cells"]), "dwell_s": ds.attrs["dwell_s"], "wall_s": wall,
+            "cells_per_s": ds.attrs["n_cells"] / wall, "cell_compute_s": prov["cell_wall_s"],
+            "safe_cells": int(ds["safe"].sum()), "backward_cells": int(rng["backward_cells"].sum()),
+            "load_average": _load()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--skip-a", action="store_true")
+    ap.add_argument("--skip-b", action="store_true")
+    ap.add_argument("--out", default=None, help="folder for the string map (bench_string_map.nc)")
+    ap.add_argument("--json", default=None, help="write the figures as JSON here")
+    a = ap.parse_args()
+    res = {"cpu_count": os.cpu_count()}
+    with tempfile.TemporaryDirectory(prefix="bench-map-") as tmp:
+        if not a.skip_a:
+            r = part_a(tmp)
+            res["a"] = r
+            print(f"(a) {r['cells']} two-disc cells of {r['dwell_s']:g} s: serial {r['serial_cells_per_s']:.2f} cells/s, "
+                  f"1 worker {r['workers_1_cells_per_s']:.2f} cells/s, 2 workers {r['workers_2_cells_per_s']:.2f} cells/s "
+                  f"-> scaling {r['scaling_2_over_1']:.2f}x (load {r['load_average']})", flush=True)
+        if not a.skip_b:
+            r = part_b(tmp, a.out)
+            res["b"] = r
+            print(f"(b) 20 x 20 string map (speed x hook load, 5 stabilisers, dwell {r['dwell_s']:g} s) on 2 workers: "
+                  f"{r['wall_s']:.1f} s wall ({r['cells_per_s']:.2f} cells/s, {r['cell_compute_s']:.0f} s of cell "
+                  f"compute); {r['safe_cells']} safe cells, {r['backward_cells']} with backward whirl "
+                  f"(load {r['load_average']})", flush=True)
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(res, fh, indent=2)
+
+
+if __name__ == "__main__":
+    main()
