@@ -23,7 +23,9 @@ def plot_fig11(ds, path: Path) -> Path:
     starts = ds.step_start_s.values
     ends = starts + ds.dwell_s.values
     names = ds.disc_name.values if "disc_name" in ds else [f"disc {i + 1}" for i in range(nd)]
-    fig, axes = plt.subplots(nd, 1, figsize=(9, 1.35 * nd + 1.2), sharex=True, squeeze=False)
+    height = 1.35 * nd + 1.2
+    fig, axes = plt.subplots(nd, 1, figsize=(9, height), sharex=True, squeeze=False)
+    fig.subplots_adjust(top=1.0 - 0.95 / height, hspace=0.3)
     top = max(1.15, float(np.nanmax(rho)) * 1.05) if rho.size else 1.15
     for i, ax in enumerate(axes[:, 0]):
         for k in range(0, starts.size, 2):
