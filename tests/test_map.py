@@ -174,3 +174,16 @@ def test_plot_map_pair(small_map, tmp_path):
     _, _, ds = small_map
     assert [p.name for p in plot_map(ds, tmp_path)] == ["map_regimes.png", "map_quantities.png"]
     assert plot_map_pair(ds, ds, tmp_path).is_file()
+
+
+def test_cli_unreachable_scheduler_is_an_input_error(tmp_path):
+    import dask
+
+    out = tmp_path / "m.nc"
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        r = CliRunner().invoke(main, ["map", "paper-two-disc", "--speeds", "0.1:0.2:2", "--param",
+                                      "friction=0.1:0.3:2", "--dwell", "100", "--scheduler", "tcp://127.0.0.1:9",
+                                      "--no-progress", "--out", str(out)])
+    assert r.exit_code == 2, r.output
+    assert r.output.startswith("error: --scheduler") and len(r.output.strip().splitlines()) == 1, r.output
+    assert not out.exists() and not (tmp_path / "m.nc.cells").exists()

@@ -232,8 +232,10 @@ def open_client(workers: int | None = None, scheduler: str | None = None, n_cell
     from distributed import Client, LocalCluster
 
     if scheduler:
+        import dask
+
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler, timeout=dask.config.get("distributed.comm.timeouts.connect")), None
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError("--scheduler", scheduler, f"the address of a running Dask scheduler ({exc})") from None
     if workers is not None and not (isinstance(workers, int) and workers >= 1):
@@ -270,7 +272,6 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
                   on_cell: Callable[[CellTask, dict], None] | None = None) -> dict:
     """Compute the cells of ``tasks`` that ``store`` does not hold yet, storing each as it
     finishes.  Returns {'computed': k, 'reused': m, 'wall_s': t, 'workers': w}."""
-    store.create()
     todo = [t for t in tasks if store.load(t.key) is None]
     seen: set[str] = set()
     unique = []
@@ -299,6 +300,7 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
         counts[t.key] = counts.get(t.key, 0) + 1
     try:
         if unique and (serial and client is None):
+            store.create()
             for t in unique:
                 done(t, run_cell(t), counts[t.key])
         elif unique:
@@ -309,6 +311,7 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
             if own:
                 client, cluster = open_client(workers, scheduler, len(unique))
             try:
+                store.create()
                 warm_up(client, unique[0])
                 info["workers"] = len(client.scheduler_info().get("workers", {}))
                 info["scheduler"] = str(client.scheduler.address) if scheduler else "local"
