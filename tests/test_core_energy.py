@@ -78,7 +78,9 @@ def test_energy_conserved_through_impacts_at_rk4_rate(conservative_chain):
         obs = observe(U, psi, psid, prob.args)
         assert tr.stats["located_events"] >= 50          # the discs really bounce
         assert (obs["fn"] > 0).mean() > 0.01
-        assert np.all(U[:, 12:14] == 0.0)               # nothing non-conservative acted
+        # nothing non-conservative acted: the work accumulators stay at round-off (a wall
+        # force held to its branch up to a located crossing may leave ~1e-12 of E there)
+        assert np.abs(U[:, 12:14]).max() <= 1e-9 * E[0]
     p = slope(DTS, errs)
     assert 3.5 <= p <= 5.5, (p, errs)
     assert errs[-1] < 1e-7
