@@ -111,7 +111,7 @@ def test_energy_balance_with_damping_friction_and_drive(paper_chain):
 
 def test_energy_balance_with_wall_dashpot_closes(paper_chain):
     """The paper's wall (c_s = 0.1 N s/m): the balance closes to 1e-4 of the work done
-    at dt = 2e-4 s (the rate is only first order, see the xfail below)."""
+    at dt = 2e-4 s (its convergence rate is tested below)."""
     alpha = 2 * math.pi * 0.01
     tr, t, U, psi, psid, E, prob = run(paper_chain, 2e-4, 30.0, alpha=alpha)
     r = E - E[0] - (U[:, 12] + U[:, 13])
@@ -123,12 +123,10 @@ def test_energy_balance_with_wall_dashpot_closes(paper_chain):
     assert np.abs(r).max() < 1e-5 * work
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known integrator defect: with c_s > 0 the wall force jumps by c_s·ρ̇ at contact onset; the "
-    "kernels locate the onset, but the last stage of the step that lands on it (u + h k3) lies on "
-    "either side of the wall at random, so ~half the impacts get an O(h·c_s ρ̇/M̃) velocity error "
-    "and RK4 drops to first order through impacts. Needs the contact state frozen within a step."))
 def test_energy_balance_with_wall_dashpot_keeps_rk4_order(paper_chain):
+    """With the wall dashpot the physical force jumps by c_s·ρ̇ at onset; the contact
+    mode is frozen within each step and switched at the located crossing, so RK4 keeps
+    its order through ~2200 impacts (slope of the balance residual ≥ 3.5)."""
     alpha = 2 * math.pi * 0.01
     res = []
     for dt in (4e-4, 2e-4, 1e-4):

@@ -134,10 +134,8 @@ def test_rk4_keeps_order_through_contact_events(paper_chain):
     assert 3.5 <= slope <= 4.5, (slope, errs)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "known integrator defect: with the wall dashpot (c_s > 0) the wall force jumps by c_s·ρ̇ at "
-    "onset; the landing step's last stage and the next step's first stage see either side of the "
-    "wall at random, so all methods fall to first order through impacts (see test_core_energy)."))
 def test_rk4_keeps_order_through_contact_events_with_wall_dashpot(paper_chain):
+    """With c_s > 0 the wall force jumps at onset; the frozen contact mode (switched at
+    the located crossing) keeps RK4 at order 4 through the impacts."""
     slope, errs = _rk4_event_slope(*_bouncing(paper_chain, 0.1))
     assert slope >= 3.5, (slope, errs)

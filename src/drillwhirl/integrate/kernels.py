@@ -10,8 +10,16 @@ callables; they know nothing about drillstrings.  The contract of the callables:
     smooth wherever no g_k changes sign; a sign change marks a non-smooth point
     (contact onset, force clipping).  After every step the kernel checks the signs and,
     if one changed, locates the earliest crossing on the cubic Hermite interpolant of
-    the step and restarts the step there, so the method keeps its order across the
+    the step, then iterates the length of a redone step (Illinois, with the method's own
+    step) until it ends on the crossing; the model's ``freeze`` then switches its mode
+    and the next step starts on the other side, so the method keeps its order across the
     non-smooth point.
+``freeze(t, u, g, args)``
+    called at the start of the integration and after every located crossing with the
+    kernel's record ``g`` of the switching functions (after a crossing it holds the
+    post-crossing side): the model may freeze discrete state used by ``rhs`` during the
+    following steps (e.g. whether the wall pushes), so that ``rhs`` is smooth inside every
+    step.  :func:`no_freeze` does nothing.
 ``guard(t, u, args)``
     returns -1 when the state is admissible, else the index (>= 0) of the offending
     component group (the caller decodes it, e.g. "disc 1 radius").
@@ -28,11 +36,10 @@ rhs evaluations, located events, last step size, time reached].
 Status codes: 0 ok, 1 non-finite state, 2 guard violated, 3 step budget exhausted,
 4 step size underflow.
 
-Caching: the kernels are cached on disk (``cache=True``) for the callables of the
-package's own models, whose dispatchers can be found again by a later process.  For any
-other callables (a user's or a test's right-hand side) :data:`UNCACHED` holds twins of the
-same kernels compiled without caching, so that such callables never enter the on-disk
-index (an entry whose callable cannot be found again breaks later saves of that index).
+Caching: the kernels that take callables are not cached here (Numba cannot find a
+callable of an earlier process again).  :func:`drillwhirl.integrate.specialise.specialise`
+writes this same source with the callables bound as globals of a model module, which is
+cached on disk; foreign callables (a user's or a test's) run these generic kernels.
 """
 from __future__ import annotations
 
@@ -72,7 +79,7 @@ def _hermite(u0, f0, u1, f1, h, th, out):
         out[i] = h00 * u0[i] + h10 * h * f0[i] + h01 * u1[i] + h11 * h * f1[i]
 
 
-@njit(cache=True)
+@njit
 def _locate(switch, args, t, h, u0, f0, u1, f1, g0, g1, ui, gi):
     """Earliest sign change of any switching function inside the step.
 
@@ -135,16 +142,60 @@ def _err_norm(e, u0, u1, rtol, atol):
 
 
 @njit(cache=True)
-def _force_sign(g0, g1, k, gprev_k):
-    """After landing on crossing k, record the post-crossing side for function k."""
+def _record(g0, g1):
+    """Record the switching functions of an accepted step without a crossing.  An exact
+    zero keeps the previous side (a sign is never lost: a zero in the record would hide
+    every later crossing of that function)."""
     for j in range(g0.size):
-        g0[j] = g1[j]
-    mag = max(abs(g1[k]), 1e-300)
-    g0[k] = -mag if gprev_k > 0.0 else mag
+        if g1[j] != 0.0:
+            g0[j] = g1[j]
+
+
+@njit(cache=True)
+def _force_sign(g0, g1, k, gprev_k):
+    """After landing on crossing k, record the post-crossing side for function k (and for
+    any other function that is exactly zero there: it crossed at the same instant)."""
+    for j in range(g0.size):
+        if j == k or g1[j] == 0.0:
+            mag = max(abs(g1[j]), 1e-300)
+            old = gprev_k if j == k else g0[j]
+            g0[j] = -mag if old > 0.0 else mag
+        else:
+            g0[j] = g1[j]
+
+
+@njit(cache=True)
+def _start_record(g0):
+    """A switching function exactly zero at the start counts as negative (inactive)."""
+    for j in range(g0.size):
+        if g0[j] == 0.0:
+            g0[j] = -1e-300
+
+
+@njit(cache=True)
+def no_freeze(t, u, g, args):
+    """A ``freeze`` that keeps no discrete state."""
+    return None
+
+
+@njit(cache=True)
+def _illinois_next(a, fa, b, fb, c, fc, side):
+    """One Illinois update of the bracket [a, b] with the new point (c, fc)."""
+    if fc * fb > 0.0:
+        b, fb = c, fc
+        if side == -1:
+            fa *= 0.5
+        side = -1
+    else:
+        a, fa = c, fc
+        if side == 1:
+            fb *= 0.5
+        side = 1
+    return a, fa, b, fb, side
 
 
 # ----------------------------------------------------------------------------- RK4
-@njit(cache=True, fastmath={"contract"})
+@njit(fastmath={"contract"})
 def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
     n = u.size
     for i in range(n):
@@ -160,8 +211,8 @@ def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
         out[i] = u[i] + h / 6.0 * (f0[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 
 
-@njit(cache=True)
-def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, out_u, stats):
+@njit
+def run_rk4(rhs, switch, guard, freeze, args, n_switch, t0, u, h, stride, n_out, out_t, out_u, stats):
     """Classical fixed-step RK4 (order 4) with located switching events.
 
     Takes ``n_out*stride`` steps of size ``h`` from ``t0``; stores every ``stride``-th
@@ -179,8 +230,10 @@ def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, 
     g0 = np.empty(n_switch)
     g1 = np.empty(n_switch)
     gi = np.empty(n_switch)
-    rhs(t0, u, args, f0)
     switch(t0, u, args, g0)
+    _start_record(g0)
+    freeze(t0, u, g0, args)
+    rhs(t0, u, args, f0)
     nrhs = 1
     t = t0
     for k in range(n_out):
@@ -202,25 +255,38 @@ def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, 
                 else:
                     th, kk = -1.0, -1
                 if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS and nsplit < _MAX_SPLITS:
+                    # land on the crossing: iterate the sub-step length with the RK4 step itself
+                    a, fa, b, fb, side = 0.0, g0[kk], hh, g1[kk], 0
                     hs = th * hh
-                    _rk4_step(rhs, args, t, u, f0, hs, k2, k3, k4, tmp, un)
-                    rhs(t + hs, un, args, f1)
-                    switch(t + hs, un, args, g1)
-                    nrhs += 4
+                    for _ in range(16):
+                        _rk4_step(rhs, args, t, u, f0, hs, k2, k3, k4, tmp, un)
+                        switch(t + hs, un, args, g1)
+                        nrhs += 3
+                        fc = g1[kk]
+                        if fc == 0.0:
+                            break
+                        a, fa, b, fb, side = _illinois_next(a, fa, b, fb, hs, fc, side)
+                        if b - a <= 1e-13 * hh:
+                            break
+                        hs = (a * fb - b * fa) / (fb - fa)
                     gprev = g0[kk]
                     _force_sign(g0, g1, kk, gprev)
                     t = t + hs
                     for i in range(n):
                         u[i] = un[i]
-                        f0[i] = f1[i]
+                    freeze(t, u, g0, args)
+                    rhs(t, u, args, f0)
+                    nrhs += 1
                     nsplit += 1
                     stats[ST_EVENTS] += 1
                     continue
                 if kk >= 0:
                     _force_sign(g0, g1, kk, g0[kk])
+                    freeze(tg, un, g0, args)
+                    rhs(tg, un, args, f1)
+                    nrhs += 1
                 else:
-                    for j in range(n_switch):
-                        g0[j] = g1[j]
+                    _record(g0, g1)
                 t = tg
                 for i in range(n):
                     u[i] = un[i]
@@ -245,7 +311,7 @@ def run_rk4(rhs, switch, guard, args, n_switch, t0, u, h, stride, n_out, out_t, 
 
 
 # ----------------------------------------------------------------------------- DOPRI5
-@njit(cache=True)
+@njit
 def _dp5_step(rhs, args, t, u, f0, h, k2, k3, k4, k5, k6, k7, tmp, out, err):
     n = u.size
     for i in range(n):
@@ -270,8 +336,8 @@ def _dp5_step(rhs, args, t, u, f0, h, k2, k3, k4, k5, k6, k7, tmp, out, err):
         err[i] = h * (_E1 * f0[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
 
 
-@njit(cache=True)
-def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, atol, h0, hmax,
+@njit
+def run_dopri5(rhs, switch, guard, freeze, args, n_switch, t0, u, dt_out, n_out, rtol, atol, h0, hmax,
                max_steps, out_t, out_u, stats):
     """Dormand-Prince 5(4) with step-size control (order 5, embedded 4, FSAL)."""
     n = u.size
@@ -289,8 +355,10 @@ def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, a
     g0 = np.empty(n_switch)
     g1 = np.empty(n_switch)
     gi = np.empty(n_switch)
-    rhs(t0, u, args, f0)
     switch(t0, u, args, g0)
+    _start_record(g0)
+    freeze(t0, u, g0, args)
+    rhs(t0, u, args, f0)
     nrhs = 1
     t = t0
     h = min(h0, hmax)
@@ -324,19 +392,31 @@ def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, a
             continue
         switch(t + hh, un, args, g1)
         th, kk = _locate(switch, args, t, hh, u, f0, un, k7, g0, g1, ui, gi)
+        event = False
         if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
-            hh = th * hh
             landing = False
-            _dp5_step(rhs, args, t, u, f0, hh, k2, k3, k4, k5, k6, k7, tmp, un, err)
-            nrhs += 6
-            switch(t + hh, un, args, g1)
+            a, fa, b, fb, side = 0.0, g0[kk], hh, g1[kk], 0
+            hs = th * hh
+            for _ in range(16):
+                _dp5_step(rhs, args, t, u, f0, hs, k2, k3, k4, k5, k6, k7, tmp, un, err)
+                switch(t + hs, un, args, g1)
+                nrhs += 6
+                fc = g1[kk]
+                if fc == 0.0:
+                    break
+                a, fa, b, fb, side = _illinois_next(a, fa, b, fb, hs, fc, side)
+                if b - a <= 1e-13 * hh:
+                    break
+                hs = (a * fb - b * fa) / (fb - fa)
+            hh = hs
             _force_sign(g0, g1, kk, g0[kk])
             stats[ST_EVENTS] += 1
+            event = True
         elif kk >= 0:
             _force_sign(g0, g1, kk, g0[kk])
+            event = True
         else:
-            for j in range(n_switch):
-                g0[j] = g1[j]
+            _record(g0, g1)
         fac = 5.0 if en < 1e-10 else min(5.0, max(0.2, 0.9 * en ** -0.2))
         hnew = min(hh * fac, hmax)
         h = max(h, hnew) if landing else hnew
@@ -345,6 +425,10 @@ def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, a
         for i in range(n):
             u[i] = un[i]
             f0[i] = k7[i]
+        if event:
+            freeze(t, u, g0, args)
+            rhs(t, u, args, f0)
+            nrhs += 1
         stats[ST_ACCEPTED] += 1
         if not _all_finite(u):
             stats[ST_RHS] += nrhs
@@ -366,7 +450,7 @@ def run_dopri5(rhs, switch, guard, args, n_switch, t0, u, dt_out, n_out, rtol, a
 
 
 # ----------------------------------------------------------------------------- Rosenbrock
-@njit(cache=True)
+@njit
 def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, dfdt, out, err):
     """One Rosenbrock(-W) step in transformed form (see :mod:`.tableaus`):
     (I − hγW) U_i = hγ [f(t + c_i h, u + Σ a_ij U_j) + Σ C_ij U_j / h + h d_i ∂f/∂t].
@@ -411,8 +495,8 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
     return True
 
 
-@njit(cache=True)
-def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch, t0, u, dt_out, n_out, rtol,
+@njit
+def run_rosenbrock(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch, t0, u, dt_out, n_out, rtol,
                    atol, h0, hmax, max_steps, out_t, out_u, stats):
     """Adaptive linearly implicit Rosenbrock(-W) integration with tableau ``tab``.
 
@@ -437,8 +521,10 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch,
     g0 = np.empty(n_switch)
     g1 = np.empty(n_switch)
     gi = np.empty(n_switch)
-    rhs(t0, u, args, f0)
     switch(t0, u, args, g0)
+    _start_record(g0)
+    freeze(t0, u, g0, args)
+    rhs(t0, u, args, f0)
     nrhs = 1
     t = t0
     h = min(h0, hmax)
@@ -474,20 +560,31 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch,
         switch(t + hh, un, args, g1)
         nrhs += 1
         th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
+        event = False
         if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
-            hh = th * hh
             landing = False
-            _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, Us, tmp, fs, r, dfdt, un, err)
-            rhs(t + hh, un, args, f1)
-            switch(t + hh, un, args, g1)
-            nrhs += ns
+            a, fa, b, fb, side = 0.0, g0[kk], hh, g1[kk], 0
+            hs = th * hh
+            for _ in range(16):
+                _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hs, Us, tmp, fs, r, dfdt, un, err)
+                switch(t + hs, un, args, g1)
+                nrhs += ns - 1
+                fc = g1[kk]
+                if fc == 0.0:
+                    break
+                a, fa, b, fb, side = _illinois_next(a, fa, b, fb, hs, fc, side)
+                if b - a <= 1e-13 * hh:
+                    break
+                hs = (a * fb - b * fa) / (fb - fa)
+            hh = hs
             _force_sign(g0, g1, kk, g0[kk])
             stats[ST_EVENTS] += 1
+            event = True
         elif kk >= 0:
             _force_sign(g0, g1, kk, g0[kk])
+            event = True
         else:
-            for j in range(n_switch):
-                g0[j] = g1[j]
+            _record(g0, g1)
         fac = 5.0 if en < 1e-12 else min(5.0, max(0.2, 0.9 * en ** expo))
         hnew = min(hh * fac, hmax)
         h = max(h, hnew) if landing else hnew
@@ -496,6 +593,10 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch,
         for i in range(n):
             u[i] = un[i]
             f0[i] = f1[i]
+        if event:
+            freeze(t, u, g0, args)
+            rhs(t, u, args, f0)
+            nrhs += 1
         stats[ST_ACCEPTED] += 1
         if not _all_finite(u):
             stats[ST_RHS] += nrhs
@@ -514,21 +615,3 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, args, work, tab, n_switch,
     stats[ST_H] = h
     stats[ST_T] = t
     return OK, n_out
-
-
-# ----------------------------------------------------------------------------- uncached twins
-def _uncached_twins(names):
-    """Recompile the named kernels without on-disk caching, calling each other."""
-    from types import FunctionType
-
-    g = dict(globals())
-    for nm in names:
-        f = globals()[nm].py_func
-        g[nm] = FunctionType(f.__code__, g, nm, f.__defaults__, f.__closure__)
-    for nm in names:
-        g[nm] = njit(g[nm])
-    return {nm: g[nm] for nm in names}
-
-
-UNCACHED = _uncached_twins(["_locate", "_rk4_step", "run_rk4", "_dp5_step", "run_dopri5", "_rb_step",
-                            "run_rosenbrock"])

@@ -20,13 +20,6 @@ from .tableaus import METHOD_ORDER, ROSENBROCK_TABLEAUS
 METHODS = tuple(METHOD_ORDER)
 
 
-class _Uncached:
-    """The kernels compiled without on-disk caching (for foreign callables)."""
-
-    run_rk4 = kernels.UNCACHED["run_rk4"]
-    run_dopri5 = kernels.UNCACHED["run_dopri5"]
-    run_rosenbrock = kernels.UNCACHED["run_rosenbrock"]
-
 
 @dataclass(frozen=True)
 class Problem:
@@ -36,6 +29,9 @@ class Problem:
     ----------
     rhs, switch, guard : numba dispatchers
         See the kernel contract.
+    freeze : numba dispatcher, optional
+        Freezes the model's discrete state (contact modes) at located crossings;
+        default :func:`~drillwhirl.integrate.kernels.no_freeze`.
     args : tuple
         Passed unchanged to every callable.
     n_switch : int
@@ -47,10 +43,11 @@ class Problem:
         W-operator for the Rosenbrock-W method.
     work : ndarray, optional
         Scratch space for ``wprep``/``wsolve``.
-    cacheable : bool
-        True only for callables defined at module level in an importable module that
-        ships with the package (the kernels are then cached on disk for them); anything
-        else runs on uncached twins of the kernels.
+    module : str, optional
+        Importable module that defines the callables under the names ``rhs``, ``switch``,
+        ``guard``, ``wprep``, ``wsolve``: the integrators are then specialised for it and
+        cached on disk (:mod:`.specialise`); otherwise the generic kernels are compiled
+        for the callables in each process.
     """
 
     rhs: Callable
@@ -62,7 +59,8 @@ class Problem:
     wprep: Callable | None = None
     wsolve: Callable | None = None
     work: np.ndarray | None = None
-    cacheable: bool = False
+    module: str | None = None
+    freeze: Callable = kernels.no_freeze
 
 
 @dataclass(frozen=True)
@@ -139,6 +137,30 @@ STATUS_TEXT = {
 }
 
 
+def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
+    """The generic kernels, compiled for the problem's callables (not cached)."""
+    if options.method == "rk4":
+        if options.dt is None:
+            raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
+        stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+        return kernels.run_rk4(problem.rhs, problem.switch, problem.guard, problem.freeze, problem.args,
+                               problem.n_switch,
+                               float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
+    hmax = options.h_max if options.h_max is not None else dt_out
+    h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
+    if options.method == "dopri5":
+        return kernels.run_dopri5(problem.rhs, problem.switch, problem.guard, problem.freeze, problem.args,
+                                  problem.n_switch,
+                                  float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax, options.max_steps,
+                                  out_t, out_u, st)
+    if problem.wprep is None:
+        raise InputError("run.method", options.method, "this problem provides no Jacobian; use rk4 or dopri5")
+    return kernels.run_rosenbrock(problem.rhs, problem.wprep, problem.wsolve, problem.switch, problem.guard,
+                                  problem.freeze, problem.args, problem.work, ROSENBROCK_TABLEAUS[options.method],
+                                  problem.n_switch, float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
+                                  options.max_steps, out_t, out_u, st)
+
+
 def n_samples(duration: float, samples_per_s: float) -> tuple[int, float]:
     """Number of output samples in ``duration`` and the exact output interval."""
     n = max(1, int(round(duration * samples_per_s)))
@@ -159,29 +181,28 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
     out_u = np.empty((n_out, u.size))
     st = np.zeros(6)
     atol = options.atol * np.asarray(problem.scale, dtype=np.float64)
-    K = kernels if problem.cacheable else _Uncached
-    if options.method == "rk4":
-        if options.dt is None:
-            raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
-        stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-        h = dt_out / stride
-        status, done = K.run_rk4(problem.rhs, problem.switch, problem.guard, problem.args,
-                                 problem.n_switch, float(t0), u, h, stride, n_out, out_t, out_u, st)
-    else:
-        hmax = options.h_max if options.h_max is not None else dt_out
-        h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
-        if options.method == "dopri5":
-            status, done = K.run_dopri5(problem.rhs, problem.switch, problem.guard, problem.args,
-                                        problem.n_switch, float(t0), u, dt_out, n_out, options.rtol,
-                                        atol, h0, hmax, options.max_steps, out_t, out_u, st)
+    if problem.module is not None:
+        from .specialise import specialise
+
+        S = specialise(problem.module)
+        if options.method == "rk4":
+            if options.dt is None:
+                raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
+            stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+            status, done = S.run_rk4(problem.args, problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
+                                     out_t, out_u, st)
         else:
-            if problem.wprep is None:
-                raise InputError("run.method", options.method, "this problem provides no Jacobian; use rk4 or dopri5")
-            tab = ROSENBROCK_TABLEAUS[options.method]
-            status, done = K.run_rosenbrock(problem.rhs, problem.wprep, problem.wsolve, problem.switch,
-                                            problem.guard, problem.args, problem.work, tab, problem.n_switch,
-                                            float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
-                                            options.max_steps, out_t, out_u, st)
+            hmax = options.h_max if options.h_max is not None else dt_out
+            h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
+            if options.method == "dopri5":
+                status, done = S.run_dopri5(problem.args, problem.n_switch, float(t0), u, dt_out, n_out,
+                                            options.rtol, atol, h0, hmax, options.max_steps, out_t, out_u, st)
+            else:
+                status, done = S.run_rosenbrock(problem.args, problem.work, ROSENBROCK_TABLEAUS[options.method],
+                                                problem.n_switch, float(t0), u, dt_out, n_out, options.rtol, atol,
+                                                h0, hmax, options.max_steps, out_t, out_u, st)
+    else:
+        status, done = _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st)
     stats = {"accepted_steps": int(st[0]), "rejected_steps": int(st[1]), "rhs_evaluations": int(st[2]),
              "located_events": int(st[3]), "last_step_s": float(st[4]), "t_reached_s": float(st[5])}
     return Trajectory(t=out_t[:done], u=out_u[:done], status=int(status), n_done=int(done), stats=stats,

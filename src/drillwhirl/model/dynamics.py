@@ -18,6 +18,14 @@ of the drive, so that E(t) − E(0) = W_f + W_o holds exactly for the ODE
 
 The drive angle is Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)² within a segment; the
 segment constants live in ``args[3]`` (``drive``).
+
+**Contact mode** (``args[4]``): whether the wall pushes disc i is a discrete state,
+frozen over each integrator step by :func:`freeze` from the sign of the switching
+function at the step start.  Within a step the wall force is the smooth branch of the
+active mode — F_n = k_s(ρ−δ) + c_s ρ̇ when pushing, 0 when not — so the right-hand side
+is smooth inside every step even though the physical force jumps by c_s ρ̇ at onset; the
+kernels end a step exactly where a switching function changes sign, and the next step
+starts in the new mode.
 """
 from __future__ import annotations
 
@@ -40,7 +48,7 @@ def state_size(n: int) -> int:
 
 
 def pack(chain: DiscChain, max_radius_factor: float | None = None) -> tuple:
-    """Argument tuple ``(P, K, K_t, drive)`` of the compiled functions for ``chain``."""
+    """Argument tuple ``(P, K, K_t, drive, mode)`` of the compiled functions for ``chain``."""
     n = chain.n
     P = np.zeros((n, N_PCOL))
     P[:, P_MT] = chain.lateral_mass
@@ -66,7 +74,8 @@ def pack(chain: DiscChain, max_radius_factor: float | None = None) -> tuple:
     K = np.ascontiguousarray(chain.lateral_stiffness, dtype=np.float64)
     Kt = np.ascontiguousarray(chain.torsional_stiffness, dtype=np.float64)
     drive = np.zeros(4)
-    return (P, K, Kt, drive)
+    mode = np.zeros(n)
+    return (P, K, Kt, drive, mode)
 
 
 def set_drive(args: tuple, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:
@@ -94,7 +103,7 @@ def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
 @njit(cache=True, fastmath={"contract", "arcp", "nsz"})
 def rhs(t, u, args, du):
     """du/dt for the disc chain (see module docstring)."""
-    P, K, Kt, drive = args
+    P, K, Kt, drive, mode = args
     n = P.shape[0]
     tau = t - drive[0]
     psi = drive[1] + drive[2] * tau + 0.5 * drive[3] * tau * tau
@@ -128,21 +137,26 @@ def rhs(t, u, args, du):
         if P[i, P_ON] > 0.0:
             r2 = x * x + y * y
             dl = P[i, P_DELTA]
-            if r2 > dl * dl:
+            pushing = mode[i] > 0.0
+            if (pushing or r2 > dl * dl) and r2 > 0.0:
                 rho = math.sqrt(r2)
                 gap = rho - dl
                 irho = 1.0 / rho
                 nx = x * irho
                 ny = y * irho
                 rhod = nx * vx + ny * vy
-                fn = normal_force(gap, rhod, P[i, P_KS], P[i, P_CS])
-                vrel = spin * P[i, P_R] + nx * vy - ny * vx
-                ft = -P[i, P_MUD] * math.tanh(vrel * P[i, P_IV0]) * fn
-                fx += -fn * nx - ft * ny
-                fy += -fn * ny + ft * nx
-                tq += P[i, P_R] * ft
-                wf += ft * vrel
-                wo += (P[i, P_KS] * gap - fn) * rhod
+                if pushing:
+                    fn = P[i, P_KS] * gap + P[i, P_CS] * rhod   # the pushing branch (frozen mode)
+                    wo -= P[i, P_CS] * rhod * rhod              # = (k_s gap − F_n) ρ̇: the dashpot
+                elif gap > 0.0:
+                    wo += P[i, P_KS] * gap * rhod       # released while penetrating: E holds ½k_s gap²
+                if pushing:
+                    vrel = spin * P[i, P_R] + nx * vy - ny * vx
+                    ft = -P[i, P_MUD] * math.tanh(vrel * P[i, P_IV0]) * fn
+                    fx += -fn * nx - ft * ny
+                    fy += -fn * ny + ft * nx
+                    tq += P[i, P_R] * ft
+                    wf += ft * vrel
         imt = P[i, P_IMT]
         mu = P[i, P_MU]
         jt = P[i, P_JT]
@@ -167,7 +181,10 @@ def rhs(t, u, args, du):
 
 @njit(cache=True)
 def switch(t, u, args, g):
-    """One switching function per disc: > 0 exactly while the wall pushes."""
+    """Two switching functions per disc.  g[i]: > 0 exactly while the wall pushes
+    (:func:`~drillwhirl.contact.laws.contact_switch`); g[N+i] = ρ − δ, whose crossings
+    bound the stretches where the wall spring holds energy without pushing (just after a
+    release), so that the energy bookkeeping is smooth inside every step too."""
     P = args[0]
     n = P.shape[0]
     for i in range(n):
@@ -178,9 +195,22 @@ def switch(t, u, args, g):
             rhod = 0.0
             if rho > 1e-300:
                 rhod = (x * u[3 * n + i] + y * u[4 * n + i]) / rho
-            g[i] = contact_switch(rho - P[i, P_DELTA], rhod, P[i, P_KS], P[i, P_CS])
+            gap = rho - P[i, P_DELTA]
+            g[i] = contact_switch(gap, rhod, P[i, P_KS], P[i, P_CS])
+            g[n + i] = gap
         else:
             g[i] = -1.0
+            g[n + i] = -1.0
+
+
+@njit(cache=True)
+def freeze(t, u, g, args):
+    """Freeze the contact mode of every disc for the coming step: pushing iff g_i > 0
+    (``g`` is the kernel's record of the switching functions, which after a located
+    crossing holds the post-crossing side)."""
+    mode = args[4]
+    for i in range(mode.size):
+        mode[i] = 1.0 if g[i] > 0.0 else 0.0
 
 
 @njit(cache=True)
@@ -235,7 +265,7 @@ def wprep(t, u, f, hg, args, work, dfdt):
     (A − hg B_v − hg² B_q) d_v = A r_v + hg B_q r_q,  d_q = r_q + hg d_v.
     ``work`` (see :func:`make_work`) receives the LU factors, pivots, A and B_q.
     """
-    P, K, Kt, drive = args
+    P, K, Kt, drive, mode = args
     n = P.shape[0]
     m = 3 * n
     S = work[0]
@@ -298,17 +328,17 @@ def wprep(t, u, f, hg, args, work, dfdt):
         dp0 = 2.0 * mu * om * co
         dp1 = 2.0 * mu * om * s
         dp2 = 0.0
-        if P[i, P_ON] > 0.0:
+        if mode[i] > 0.0:
             rho = math.sqrt(x * x + y * y)
             gap = rho - P[i, P_DELTA]
-            if gap > 0.0:
+            if rho > 0.0:
                 nx = x / rho
                 ny = y / rho
                 rhod = nx * vx + ny * vy
                 ks = P[i, P_KS]
                 cs = P[i, P_CS]
-                fn = normal_force(gap, rhod, ks, cs)
-                if fn > 0.0:
+                fn = ks * gap + cs * rhod
+                if True:
                     R = P[i, P_R]
                     vrel = om * R + nx * vy - ny * vx
                     mud = P[i, P_MUD]
@@ -441,10 +471,8 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     from ..integrate.solve import Problem
 
     args = pack(chain, max_radius_factor)
-    # Not ``cacheable``: Numba keys a cached kernel on the *types* of its callable
-    # arguments, and a dispatcher type compares by object identity, so an entry made in
-    # one process never matches in the next (every process compiles and appends an entry)
-    # and saving the index fails ("underlying object has vanished") once a rebuilt
-    # dispatcher of an old entry is gone.  The uncached twins compile in ~2 s per method.
-    return Problem(rhs=rhs, switch=switch, guard=guard, args=args, n_switch=chain.n,
-                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n))
+    # module=__name__: the integrators are specialised for this module's callables and
+    # cached on disk (see drillwhirl.integrate.specialise)
+    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, args=args, n_switch=2 * chain.n,
+                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
+                   module=__name__)

@@ -57,7 +57,7 @@ def observe(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: tuple) -> di
 def energy(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: tuple) -> np.ndarray:
     """Mechanical energy E [J] per sample: kinetic (absolute) + lateral and torsional
     springs + wall spring ½ k_s max(ρ−δ, 0)²."""
-    P, K, Kt, _ = args
+    P, K, Kt = args[0], args[1], args[2]
     n = P.shape[0]
     U = np.atleast_2d(U)
     x, y, th = U[:, :n], U[:, n:2 * n], U[:, 2 * n:3 * n]
