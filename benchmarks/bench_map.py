@@ -4,13 +4,15 @@
     process), on the same cells: the paper's two-disc model, 8 speeds x 5 unbalances =
     40 cells of 1000 s.  The clusters are started and warmed up (kernels compiled or
     loaded from the Numba cache) before the clock starts, so the figures are the steady
-    throughput; the scaling is cells/s(2 workers) / cells/s(1 worker).
+    throughput; the three configurations are run ``--repeats`` times interleaved and the
+    best of each is reported (other processes on a shared machine only ever slow a run
+    down); the scaling is cells/s(2 workers) / cells/s(1 worker).
 (b) The 20 x 20 rotary speed x hook load map of the five-stabiliser string (preset
     paper-drillstring, 0.005-0.1 Hz x 2.06-3.5 MN, default dwell 4000 s) on a new
     LocalCluster of two workers, timed end to end (reduction, cluster start, warm-up,
     400 cells, assembly), as ``drillwhirl map`` does it.
 
-    python benchmarks/bench_map.py [--skip-a] [--skip-b] [--out DIR] [--json FILE]
+    python benchmarks/bench_map.py [--skip-a] [--skip-b] [--repeats N] [--out DIR] [--json FILE]
 
 On a shared machine the load of other processes lowers both figures; the load average
 is printed with them.
@@ -33,35 +35,41 @@ def _load() -> str:
         return "n/a"
 
 
-def part_a(tmp: str) -> dict:
+def part_a(tmp: str, repeats: int = 3) -> dict:
     from drillwhirl.case import load_case
     from drillwhirl.map import CellStore, MapSpec, build_tasks, compute_cells
-    from drillwhirl.map.run import open_client, warm_up
+    from drillwhirl.map.run import _warm, open_client, warm_up
 
     spec = MapSpec(case=load_case("paper-two-disc"), speeds_hz=tuple(np.linspace(0.1, 0.24, 8)),
                    parameter="unbalance", values=tuple(np.linspace(0.5, 2.5, 5)), dwell_s=1000.0)
     tasks = build_tasks(spec)[0]
-    out = {"cells": len(tasks), "dwell_s": 1000.0}
-    # serial reference (after one warm-up cell in this process)
-    from drillwhirl.map.run import _warm
-
-    _warm(tasks[0])
-    t0 = time.perf_counter()
-    compute_cells(tasks, CellStore(os.path.join(tmp, "serial")), serial=True)
-    out["serial_cells_per_s"] = len(tasks) / (time.perf_counter() - t0)
-    for w in (1, 2):
-        client, cluster = open_client(workers=w)
-        try:
-            warm_up(client, tasks[0])
-            t0 = time.perf_counter()
-            info = compute_cells(tasks, CellStore(os.path.join(tmp, f"w{w}")), client=client)
-            dt = time.perf_counter() - t0
-            assert info["computed"] == len(tasks) and info["workers"] == w
-            out[f"workers_{w}_cells_per_s"] = len(tasks) / dt
-        finally:
-            client.close()
-            cluster.close()
+    out = {"cells": len(tasks), "dwell_s": 1000.0, "repeats": repeats}
+    _warm(tasks[0])                                   # this process, for the serial reference
+    clients = {}
+    try:
+        for w in (1, 2):
+            clients[w] = open_client(workers=w)
+            warm_up(clients[w][0], tasks[0])
+        rates = {"serial": [], 1: [], 2: []}
+        for r in range(repeats):                       # interleaved, so a busy spell hits all three
+            for mode in ("serial", 1, 2):
+                store = CellStore(os.path.join(tmp, f"{mode}-{r}"))
+                t0 = time.perf_counter()
+                if mode == "serial":
+                    compute_cells(tasks, store, serial=True)
+                else:
+                    info = compute_cells(tasks, store, client=clients[mode][0])
+                    assert info["computed"] == len(tasks) and info["workers"] == mode
+                rates[mode].append(len(tasks) / (time.perf_counter() - t0))
+    finally:
+        for c, cl in clients.values():
+            c.close()
+            cl.close()
+    for mode, key in (("serial", "serial"), (1, "workers_1"), (2, "workers_2")):
+        out[f"{key}_cells_per_s"] = max(rates[mode])
+        out[f"{key}_cells_per_s_all"] = [round(v, 3) for v in rates[mode]]
     out["scaling_2_over_1"] = out["workers_2_cells_per_s"] / out["workers_1_cells_per_s"]
+    out["scaling_all"] = [round(b / a, 3) for a, b in zip(rates[1], rates[2])]
     out["load_average"] = _load()
     return out
 
@@ -92,15 +100,17 @@ def main() -> None:
     ap.add_argument("--skip-b", action="store_true")
     ap.add_argument("--out", default=None, help="folder for the string map (bench_string_map.nc)")
     ap.add_argument("--json", default=None, help="write the figures as JSON here")
+    ap.add_argument("--repeats", type=int, default=3, help="repetitions of (a)")
     a = ap.parse_args()
     res = {"cpu_count": os.cpu_count()}
     with tempfile.TemporaryDirectory(prefix="bench-map-") as tmp:
         if not a.skip_a:
-            r = part_a(tmp)
+            r = part_a(tmp, a.repeats)
             res["a"] = r
             print(f"(a) {r['cells']} two-disc cells of {r['dwell_s']:g} s: serial {r['serial_cells_per_s']:.2f} cells/s, "
                   f"1 worker {r['workers_1_cells_per_s']:.2f} cells/s, 2 workers {r['workers_2_cells_per_s']:.2f} cells/s "
-                  f"-> scaling {r['scaling_2_over_1']:.2f}x (load {r['load_average']})", flush=True)
+                  f"-> scaling {r['scaling_2_over_1']:.2f}x (best of {r['repeats']}; all: {r['scaling_all']}; "
+                  f"load {r['load_average']})", flush=True)
         if not a.skip_b:
             r = part_b(tmp, a.out)
             res["b"] = r

@@ -4,6 +4,7 @@
    unbalance (eccentric-mass scale) 0.25-2.5 (10), from the quiescent start and from the
    backward-whirl start: backward whirl begins near the first natural frequency
    (0.155 Hz) from rest and, once established, persists far below it (hysteresis).
+   The same speeds x friction coefficient 0.05-0.6 (12), both starts.
 2. Five-stabiliser string (preset paper-drillstring, mode 1): rotary speed 0.005-0.1 Hz
    (20) x hook load 2.06-3.5 MN (20), both starts: the backward-whirl band follows the
    first natural frequency f_1(H); the safe window is the rest of the map (and, robustly,
@@ -14,7 +15,8 @@
 Every map is written as netCDF with its figures (``drillwhirl plot`` equivalents) and the
 hysteresis figure; the numbers quoted in the docs are printed and saved as JSON.
 
-    python benchmarks/map_study.py --out DIR [--workers N] [--skip-string] [--check-dwell]
+    python benchmarks/map_study.py --out DIR [--workers N] [--skip-two-disc] [--skip-friction]
+                                   [--skip-string] [--check-dwell]
 """
 from __future__ import annotations
 
@@ -83,6 +85,23 @@ def two_disc(out, workers, check_dwell):
     return res
 
 
+def two_disc_friction(out, workers):
+    from drillwhirl.case import load_case
+    from drillwhirl.map import MapSpec, coexistence
+    from drillwhirl.plots.map import plot_map_pair
+
+    spec = MapSpec(case=load_case("paper-two-disc"), speeds_hz=tuple(np.round(np.linspace(0.03, 0.33, 31), 4)),
+                   parameter="friction", values=tuple(np.round(np.linspace(0.05, 0.6, 12), 4)))
+    q = _map(spec, out, "two_disc_friction_quiescent", workers)
+    b = _map(replace(spec, initial="backward-whirl"), out, "two_disc_friction_backward", workers)
+    plot_map_pair(q, b, os.path.join(out, "two_disc_friction"))
+    c = coexistence(q, b)
+    return {"quiescent_backward_band_hz": _bands(q), "backward_start_backward_band_hz": _bands(b),
+            "hysteresis_cells": int(c["hysteresis"].sum()), "cells": int(q.attrs["n_cells"]),
+            "worst_regimes_quiescent": sorted(set(np.unique(q["worst_regime"].values).tolist())),
+            "worst_regimes_backward": sorted(set(np.unique(b["worst_regime"].values).tolist()))}
+
+
 def string(out, workers):
     from drillwhirl.case import load_case
     from drillwhirl.map import MapSpec, coexistence, safe_intervals
@@ -120,6 +139,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--skip-two-disc", action="store_true")
     ap.add_argument("--skip-string", action="store_true")
+    ap.add_argument("--skip-friction", action="store_true")
     ap.add_argument("--check-dwell", action="store_true")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
@@ -127,6 +147,9 @@ def main() -> None:
     if not a.skip_two_disc:
         res["two_disc"] = two_disc(a.out, a.workers, a.check_dwell)
         print(json.dumps({k: v for k, v in res["two_disc"].items() if "band" not in k}, indent=1), flush=True)
+    if not a.skip_friction:
+        res["two_disc_friction"] = two_disc_friction(a.out, a.workers)
+        print(json.dumps(res["two_disc_friction"], indent=1), flush=True)
     if not a.skip_string:
         res["string"] = string(a.out, a.workers)
         print(json.dumps({k: v for k, v in res["string"].items() if k in ("safe_cells_quiescent", "safe_cells_both",

@@ -89,6 +89,9 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     spec = MapSpec(case=case, speeds_hz=tuple(float(v) for v in sp), parameter=p.name,
                    values=tuple(float(v) for v in values), dwell_s=dwell_s, initial=initial, hook_load_n=hook,
                    stabilisers=n_stab, excite_mode=mode, run={"dt_s": dt_s})
+    import logging
+
+    logging.getLogger("distributed").setLevel(logging.ERROR)    # the in-process scheduler's INFO lines
     cells = cells_path(outp)
     ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress)
     write_dataset(ds, outp)
