@@ -58,7 +58,8 @@ class ContactLaw:
     friction : float
         μ_d [-]; default 0.3 (not given in the paper).
     slip_velocity : float
-        V_0 [m/s], the tanh regularisation speed; default 1e-3 m/s (not given in the paper).
+        V_0 [m/s], the tanh regularisation speed; default 1e-2 m/s (not given in the
+        paper; see docs/physics.md).
     enabled : bool
         False switches the wall off (the linear limit).
     """
@@ -66,8 +67,17 @@ class ContactLaw:
     stiffness: float = 1e5
     damping: float = 0.1
     friction: float = 0.3
-    slip_velocity: float = 1e-3
+    slip_velocity: float = 1e-2
     enabled: bool = True
+
+    def __post_init__(self):
+        from ..errors import InputError
+
+        for name, lo_open in (("stiffness", True), ("damping", False), ("friction", False), ("slip_velocity", True)):
+            v = getattr(self, name)
+            ok = isinstance(v, (int, float, np.floating, np.integer)) and np.isfinite(v) and (v > 0 if lo_open else v >= 0)
+            if not ok:
+                raise InputError(f"contact.{name}", v, f"a finite number {'>' if lo_open else '>='} 0")
 
 
 @dataclass(frozen=True)
@@ -87,6 +97,36 @@ class DiscChain:
     torsional_stiffness: np.ndarray
     contact: ContactLaw = field(default_factory=ContactLaw)
     names: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        """Validate API input the way case files are validated (field-level errors)."""
+        from ..case.schema import check_stiffness_matrix
+        from ..errors import InputError
+
+        n = np.asarray(self.mass).size
+        if n < 1:
+            raise InputError("chain.mass", self.mass, "at least one disc mass > 0 kg")
+        rules = {  # field: (strictly positive, units)
+            "mass": (True, "kg"), "eccentric_mass": (False, "kg"), "eccentricity": (False, "m"),
+            "phase": (None, "rad"), "polar_inertia": (True, "kg m^2"), "lateral_damping": (False, "N s/m"),
+            "torsional_damping": (False, "N m s/rad"), "radius": (True, "m"), "clearance": (True, "m"),
+        }
+        for name, (pos, units) in rules.items():
+            a = np.array(getattr(self, name), dtype=float).reshape(-1)
+            if a.size != n:
+                raise InputError(f"chain.{name}", getattr(self, name), f"{n} values (one per disc), in {units}")
+            for i, v in enumerate(a):
+                bad = not np.isfinite(v) or (pos is True and v <= 0) or (pos is False and v < 0)
+                if bad:
+                    allowed = "finite" if pos is None else ("> 0" if pos else ">= 0")
+                    raise InputError(f"chain.{name}[{i}]", float(v), f"a {allowed} number in {units}")
+            object.__setattr__(self, name, a)
+        for name, units in (("lateral_stiffness", "N/m"), ("torsional_stiffness", "N m/rad")):
+            k = np.array(getattr(self, name), dtype=float)
+            if k.shape != (n, n):
+                raise InputError(f"chain.{name}", k.tolist(), f"a {n}×{n} matrix in {units}")
+            check_stiffness_matrix(k, f"chain.{name}", units)
+            object.__setattr__(self, name, k)
 
     @property
     def n(self) -> int:
