@@ -141,7 +141,7 @@ def _legend(fig, codes_present):
     handles.append(plt.Line2D([], [], color="k", lw=2, label="safe window (no backward whirl at any disc)"))
     handles.append(plt.Line2D([], [], color="k", ls="--", lw=0.8, label="lateral natural frequency f_n"))
     handles.append(plt.Line2D([], [], color="k", ls=":", lw=1.0, label="f_1 δ/R (rolling whirl at f_1)"))
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False, bbox_to_anchor=(0.5, -0.02))
+    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False, bbox_to_anchor=(0.5, 0.0))
 
 
 def plot_regimes(ds, path: Path) -> Path:
@@ -160,7 +160,7 @@ def plot_regimes(ds, path: Path) -> Path:
         ax.set_visible(False)
     _legend(fig, set(np.unique(reg).tolist()) | set(np.unique(ds["worst_regime"].values).tolist()))
     fig.suptitle(f"Whirl regimes and the safe operating window — {_title(ds)}", y=1.0)
-    fig.tight_layout(rect=(0, 0.08, 1, 0.97))
+    fig.tight_layout(rect=(0, 0.75 / fig.get_size_inches()[1], 1, 0.97))
     return _save(fig, path)
 
 
@@ -229,7 +229,7 @@ def plot_map_pair(a, b, outdir: Path, name: str = "map_hysteresis.png") -> Path:
     codes = set(np.unique(a["worst_regime"].values).tolist()) | set(np.unique(b["worst_regime"].values).tolist())
     _legend(fig, codes)
     fig.suptitle(f"Hysteresis as two maps — {a.attrs.get('case', '')}, dwell {a.attrs.get('dwell_s', 0):g} s", y=1.02)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.tight_layout(rect=(0, 0.75 / fig.get_size_inches()[1], 1, 1))
     path = Path(outdir) / name
     Path(outdir).mkdir(parents=True, exist_ok=True)
     return _save(fig, path)
