@@ -6,7 +6,8 @@
     loaded from the Numba cache) before the clock starts, so the figures are the steady
     throughput; the three configurations are run ``--repeats`` times interleaved and the
     best of each is reported (other processes on a shared machine only ever slow a run
-    down); the scaling is cells/s(2 workers) / cells/s(1 worker).
+    down); the scaling is the median over the rounds of cells/s(2 workers) / cells/s(1
+    worker) measured in the same round.
 (b) The 20 x 20 rotary speed x hook load map of the five-stabiliser string (preset
     paper-drillstring, 0.005-0.1 Hz x 2.06-3.5 MN, default dwell 4000 s) on a new
     LocalCluster of two workers, timed end to end (reduction, cluster start, warm-up,
@@ -62,14 +63,17 @@ def part_a(tmp: str, repeats: int = 3) -> dict:
                     assert info["computed"] == len(tasks) and info["workers"] == mode
                 rates[mode].append(len(tasks) / (time.perf_counter() - t0))
     finally:
-        for c, cl in clients.values():
+        for w in sorted(clients, reverse=True):       # LIFO: each client restores the dask config it found
+            c, cl = clients[w]
             c.close()
             cl.close()
     for mode, key in (("serial", "serial"), (1, "workers_1"), (2, "workers_2")):
         out[f"{key}_cells_per_s"] = max(rates[mode])
         out[f"{key}_cells_per_s_all"] = [round(v, 3) for v in rates[mode]]
-    out["scaling_2_over_1"] = out["workers_2_cells_per_s"] / out["workers_1_cells_per_s"]
-    out["scaling_all"] = [round(b / a, 3) for a, b in zip(rates[1], rates[2])]
+    paired = [b / a for a, b in zip(rates[1], rates[2])]       # same round: same neighbours
+    out["scaling_all"] = [round(v, 3) for v in paired]
+    out["scaling_2_over_1"] = float(np.median(paired))
+    out["scaling_best_of"] = out["workers_2_cells_per_s"] / out["workers_1_cells_per_s"]
     out["load_average"] = _load()
     return out
 
@@ -109,8 +113,8 @@ def main() -> None:
             res["a"] = r
             print(f"(a) {r['cells']} two-disc cells of {r['dwell_s']:g} s: serial {r['serial_cells_per_s']:.2f} cells/s, "
                   f"1 worker {r['workers_1_cells_per_s']:.2f} cells/s, 2 workers {r['workers_2_cells_per_s']:.2f} cells/s "
-                  f"-> scaling {r['scaling_2_over_1']:.2f}x (best of {r['repeats']}; all: {r['scaling_all']}; "
-                  f"load {r['load_average']})", flush=True)
+                  f"(best of {r['repeats']}) -> scaling {r['scaling_2_over_1']:.2f}x (median of the per-round ratios "
+                  f"{r['scaling_all']}; load {r['load_average']})", flush=True)
         if not a.skip_b:
             r = part_b(tmp, a.out)
             res["b"] = r
