@@ -19,6 +19,7 @@ import inspect
 import os
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 from . import kernels
@@ -78,11 +79,19 @@ def _source(model_module: str) -> str:
     return "\n".join(head) + "\n" + body + "\n"
 
 
-@functools.lru_cache(maxsize=None)
+_LOCK = threading.Lock()  # one thread at a time: CPython 3.11's ast is not thread-safe
+
+
 def specialise(model_module: str):
     """The kernels of :mod:`.kernels` bound to ``model_module``'s callables (a module
     whose functions ``run_rk4``, ``run_dopri5``, ``run_rosenbrock`` take the same
-    arguments as the generic kernels minus the callables)."""
+    arguments as the generic kernels minus the callables).  Thread-safe."""
+    with _LOCK:
+        return _specialise(model_module)
+
+
+@functools.lru_cache(maxsize=None)
+def _specialise(model_module: str):
     text = _source(model_module)
     base = Path(os.environ.get("NUMBA_CACHE_DIR") or Path(tempfile.gettempdir()) / "drillwhirl-numba")
     base.mkdir(parents=True, exist_ok=True)

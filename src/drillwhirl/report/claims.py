@@ -215,3 +215,43 @@ def string_claims(sweeps: dict, string_modes: dict) -> list[Claim]:
                              f"first contact at {depth[first]:.0f} m ({'collar' if collar[first] else 'pipe'})",
                              REPRODUCED if collar[first] else DIFFERING, {"first_depth_m": float(depth[first])}))
     return out
+
+
+def map_claims(string_map, rest, backward, f1_hz: float) -> list[Claim]:
+    """The paper's conclusion as maps: speed and hook load steer the string out of backward whirl."""
+    from ..map.analysis import backward_speed_range, coexistence, safe_intervals
+
+    out = []
+    br = backward_speed_range(rest)
+    lo = br.backward_lowest_speed_hz.values
+    onset = float(np.nanmin(lo)) if np.isfinite(lo).any() else float("nan")
+    onset_max = float(np.nanmax(lo)) if np.isfinite(lo).any() else float("nan")
+    out.append(Claim("map_onset", "§2.2, §4", "from rest, backward whirl begins near the first lateral natural "
+                     "frequency",
+                     f"lowest speed with backward whirl {_f(onset)}–{_f(onset_max)} Hz over the unbalance range "
+                     f"(f1 = {_f(f1_hz)} Hz; map grid {rest.sizes['speed']} speeds)",
+                     REPRODUCED if np.isfinite(onset) and 0.6 * f1_hz <= onset <= 1.4 * f1_hz else DIFFERING,
+                     {"lowest_hz": onset, "highest_of_lowest_hz": onset_max}))
+    bb = backward_speed_range(backward)
+    lob = float(np.nanmin(bb.backward_lowest_speed_hz.values)) if np.isfinite(bb.backward_lowest_speed_hz.values).any() \
+        else float("nan")
+    co = coexistence(rest, backward)
+    nh = int(co.hysteresis.values.sum())
+    out.append(Claim("map_hysteresis", "§2.2, Fig. 4b", "started in backward whirl the string keeps whirling "
+                     "backward below the onset from rest (the hysteresis of the sweeps, as a map)",
+                     f"from backward whirl the lowest backward-whirl speed is {_f(lob)} Hz against {_f(onset)} Hz "
+                     f"from rest; {nh} of {co.hysteresis.size} cells hold both states",
+                     REPRODUCED if np.isfinite(lob) and lob < onset and nh > 0 else DIFFERING,
+                     {"lowest_backward_start_hz": lob, "hysteretic_cells": nh}))
+    safe = string_map["safe"].values
+    hooks = string_map["hook_load"].values
+    iv = safe_intervals(string_map)
+    desc = "; ".join(f"{h / 1e6:.2f} MN: " + (", ".join(f"{a:.3g}–{b:.3g} Hz" for a, b in iv[float(h)]) or "none")
+                     for h in hooks[:: max(1, hooks.size // 4)])
+    out.append(Claim("map_window", "§4", "rotary speed and hook load are the operator's levers: tuned together they "
+                     "keep the string out of backward whirl",
+                     f"{int(safe.sum())} of {safe.size} (speed, hook load) cells are safe at every stabiliser; safe "
+                     f"speeds per hook load — {desc}",
+                     REPRODUCED if 0 < safe.sum() < safe.size else DIFFERING,
+                     {"safe_cells": int(safe.sum()), "cells": int(safe.size)}))
+    return out

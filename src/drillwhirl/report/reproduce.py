@@ -6,10 +6,13 @@ Products (all from the presets, nothing typed by hand):
 * Fig. 3–6 — two-disc run-up and run-down for modes 1 and 2 (ρ/δ histories, averaged
   waterfalls, full-spectrum waterfalls), plus mode 2 over the mode-1 range;
 * Fig. 8–10 — string frequencies against hook load, axial force, first mode shapes;
-* Fig. 11 — the five-stabiliser sweep (when the reduction layer is present);
-* the driller's operating map (when the map layer is present).
+* Fig. 11 — the five-stabiliser sweep;
+* the driller's operating map (rotary speed × hook load, five stabilisers) and the
+  two-disc hysteresis map (rotary speed × unbalance from rest and from backward whirl).
 
-The sweeps are independent, so they run side by side on Dask worker processes.  Every
+The sweeps and the map cells are independent, so they share one Dask cluster of worker
+processes: the sweeps are submitted first, the map cells queue behind them and fill the
+workers as the sweeps finish.  Every
 number of the report is read back from the result files (``data/*.nc``); ``claims.json``
 holds them in machine-readable form.
 """
@@ -44,15 +47,41 @@ def _two_disc_jobs(data: Path, quick: bool) -> list[SweepJob]:
 
 
 def _string_jobs(data: Path, quick: bool) -> list[SweepJob]:
-    try:
-        from ..reduce import case as _reduce_case  # noqa: F401
-    except ImportError:
-        return []
-    jobs = []
-    for mode in ((1,) if quick else (1, 2, 3)):
-        jobs.append(SweepJob("paper-drillstring", str(data / f"string_mode{mode}.nc"), excite_mode=mode,
-                             label=f"five-stabiliser string mode {mode}"))
+    """Fig. 11: mode 1 on the paper's programme (0.005-0.04 Hz); modes 2 and 3 have their
+    natural frequencies above it (0.10 and 0.18 Hz at 2.1 MN), so their run-ups continue
+    past them, with a stiffer wall (1e9 N/m) that keeps the faster rolling whirl's
+    penetration at about 1 % of the clearance."""
+    jobs = [SweepJob("paper-drillstring", str(data / "string_mode1.nc"), excite_mode=1,
+                     label="five-stabiliser string mode 1")]
+    if not quick:
+        for mode, stop in ((2, 0.13), (3, 0.24)):
+            jobs.append(SweepJob("paper-drillstring", str(data / f"string_mode{mode}.nc"), excite_mode=mode,
+                                 label=f"five-stabiliser string mode {mode} (to {stop} Hz, k_s = 1e9 N/m)",
+                                 spec={"stop_hz": stop}, patch={"contact": {"stiffness_n_per_m": 1e9}}))
     return jobs
+
+
+def _map_specs(quick: bool) -> dict:
+    """The maps of the report: the driller's map of the string and the two-disc hysteresis."""
+    from ..beam import load_string, min_hook_load
+    from ..case import load_case
+    from ..map.run import MapSpec
+
+    string = load_case("paper-drillstring")
+    hmin = min_hook_load(load_string("paper-drillstring"))
+    ns, nh = (6, 4) if quick else (16, 12)
+    hooks = tuple(np.round(np.linspace(hmin * 1.005, 3.5e6, nh), -3))
+    two = load_case("paper-two-disc")
+    nt, nu = (6, 3) if quick else (14, 5)
+    speeds2 = tuple(np.round(np.linspace(0.05, 0.30, nt), 4))
+    unb = tuple(np.round(np.linspace(0.5, 2.0, nu), 3))
+    return {
+        "map_string": MapSpec(case=string, speeds_hz=tuple(np.round(np.linspace(0.005, 0.1, ns), 4)),
+                              parameter="hook_load", values=hooks),
+        "map_two_disc_rest": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb),
+        "map_two_disc_backward": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb,
+                                         initial="backward-whirl"),
+    }
 
 
 def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int | None = None,
@@ -62,7 +91,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     from ..case import load_case
     from ..model.modes import lateral_modes, torsional_modes
     from ..plots import plot_dataset
-    from ..sweep.io import open_dataset
+    from ..sweep.io import open_dataset, write_dataset
 
     t0 = time.perf_counter()
     out = Path(outdir)
@@ -78,12 +107,34 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
              "torsional_hz": tor.frequencies_hz.tolist(), "torsional_shapes": tor.shapes.T.tolist()}
     (data / "table2_modes.json").write_text(json.dumps(modes, indent=2))
 
-    # --- sweeps (parallel) -----------------------------------------------------------
+    # --- sweeps and maps on one cluster ---------------------------------------------
+    from ..map.run import MapSpec, open_client, run_map
+
     jobs = _two_disc_jobs(data, quick) + _string_jobs(data, quick)
-    log(f"running {len(jobs)} sweeps on {workers or 2} worker processes ...")
-    summaries = run_jobs(run_sweep_job, jobs, workers=workers or 2, progress=progress)
-    for s in summaries:
-        log(f"  {s['label']}: {s['steps']} speed steps in {s['wall_s']:.1f} s")
+    nw = workers or 2
+    log(f"running {len(jobs)} sweeps and the operating maps on {nw} worker processes ...")
+    client, cluster = open_client(workers=nw)
+    try:
+        futures = [client.submit(run_sweep_job, j, pure=False, key=f"sweep-{k}") for k, j in enumerate(jobs)]
+        maps, map_wall = {}, {}
+        for name, spec in _map_specs(quick).items():
+            t1 = time.perf_counter()
+            mds = run_map(spec, client=client, progress=progress)
+            write_dataset(mds, data / f"{name}.nc")
+            maps[name] = mds
+            map_wall[name] = time.perf_counter() - t1
+            log(f"  map {name}: {mds.sizes['speed']} x {mds.sizes[mds.attrs['parameter']]} cells in "
+                f"{map_wall[name]:.1f} s")
+        summaries = client.gather(futures)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    for s_ in summaries:
+        log(f"  {s_['label']}: {s_['steps']} speed steps in {s_['wall_s']:.1f} s")
+    summaries += [{"label": f"map {k}", "steps": int(v.sizes["speed"] * v.sizes[v.attrs["parameter"]]),
+                   "wall_s": map_wall[k],
+                   "integrator_steps": 0} for k, v in maps.items()]
 
     # --- beam (Fig. 8-10) ----------------------------------------------------------------
     string = load_string("paper-drillstring")
@@ -110,6 +161,13 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     bds_r = open_dataset(data / "beam.nc")
     for p in plot_dataset(bds_r, figs / "beam"):
         figure_list.append((f"Drill string (Fig. 8–10): {p.stem.replace('_', ' ')}", p))
+    from ..plots.map import plot_map_pair
+
+    maps_r = {k: open_dataset(data / f"{k}.nc") for k in maps}
+    for p in plot_dataset(maps_r["map_string"], figs / "map_string"):
+        figure_list.append((f"Driller's operating map (speed × hook load): {p.stem.replace('_', ' ')}", p))
+    p = plot_map_pair(maps_r["map_two_disc_rest"], maps_r["map_two_disc_backward"], figs / "map_two_disc")
+    figure_list.append(("Two-disc map, speed × unbalance, from rest and from backward whirl (hysteresis)", p))
 
     # --- claims ----------------------------------------------------------------------
     s1 = C.sweep_summary(sweeps["two_disc_mode1"])
@@ -128,9 +186,8 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
                   "hook_load_n": sc.hook_load_n}
         (data / "string_modes.json").write_text(json.dumps(smodes, indent=2))
         claims += C.string_claims(string_sweeps, smodes)
-    elif not string_sweeps:
-        claims.append(C.Claim("fig11", "§3.1, Fig. 11", "contact order of the stabilisers", "reduction layer not "
-                              "installed", C.NOT_CHECKABLE))
+    claims += C.map_claims(maps_r["map_string"], maps_r["map_two_disc_rest"], maps_r["map_two_disc_backward"],
+                           modes["lateral_hz"][0])
 
     # --- report ----------------------------------------------------------------------
     wall = time.perf_counter() - t0

@@ -15,7 +15,8 @@ from typing import Callable
 
 @dataclass(frozen=True)
 class SweepJob:
-    """One sweep to run: case, overrides and the output file."""
+    """One sweep to run: case, overrides and the output file.  ``patch`` replaces keys of
+    the case's TOML tables before validation (e.g. ``{"contact": {"stiffness_n_per_m": 1e9}}``)."""
 
     case: str
     out: str
@@ -24,6 +25,7 @@ class SweepJob:
     run: dict = field(default_factory=dict)
     hook_load_n: float | None = None
     label: str = ""
+    patch: dict = field(default_factory=dict)
 
 
 def run_sweep_job(job: SweepJob) -> dict:
@@ -36,6 +38,14 @@ def run_sweep_job(job: SweepJob) -> dict:
 
     t0 = time.perf_counter()
     c = load_case(job.case)
+    if job.patch:
+        from ..case.case import case_from_table
+
+        table = {k: (dict(v) if isinstance(v, dict) else v) for k, v in c.table.items()}
+        for section, values in job.patch.items():
+            table.setdefault(section, {}).update(values)
+        c = case_from_table(table, c.source + " (patched: " + ", ".join(
+            f"{s_}.{k}" for s_, v in job.patch.items() for k in v) + ")")
     spec = sweep_spec(c, **job.spec)
     ds = run_case_sweep(c, excite_mode=job.excite_mode, spec=spec, run_over=job.run, hook_load_n=job.hook_load_n)
     write_dataset(ds, job.out)
