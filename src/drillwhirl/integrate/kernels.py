@@ -336,119 +336,6 @@ def _dp5_step(rhs, args, t, u, f0, h, k2, k3, k4, k5, k6, k7, tmp, out, err):
         err[i] = h * (_E1 * f0[i] + _E3 * k3[i] + _E4 * k4[i] + _E5 * k5[i] + _E6 * k6[i] + _E7 * k7[i])
 
 
-@njit
-def run_dopri5(rhs, switch, guard, freeze, args, n_switch, t0, u, dt_out, n_out, rtol, atol, h0, hmax,
-               max_steps, out_t, out_u, stats):
-    """Dormand-Prince 5(4) with step-size control (order 5, embedded 4, FSAL)."""
-    n = u.size
-    f0 = np.empty(n)
-    k2 = np.empty(n)
-    k3 = np.empty(n)
-    k4 = np.empty(n)
-    k5 = np.empty(n)
-    k6 = np.empty(n)
-    k7 = np.empty(n)
-    tmp = np.empty(n)
-    un = np.empty(n)
-    err = np.empty(n)
-    ui = np.empty(n)
-    g0 = np.empty(n_switch)
-    g1 = np.empty(n_switch)
-    gi = np.empty(n_switch)
-    switch(t0, u, args, g0)
-    _start_record(g0)
-    freeze(t0, u, g0, args)
-    rhs(t0, u, args, f0)
-    nrhs = 1
-    t = t0
-    h = min(h0, hmax)
-    k = 0
-    nsteps = 0
-    while k < n_out:
-        if nsteps >= max_steps:
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return MAXSTEPS, k
-        t_next = t0 + (k + 1) * dt_out
-        hh = h
-        landing = False
-        if t + hh >= t_next - 1e-12 * dt_out:
-            hh = t_next - t
-            landing = True
-        _dp5_step(rhs, args, t, u, f0, hh, k2, k3, k4, k5, k6, k7, tmp, un, err)
-        nrhs += 6
-        nsteps += 1
-        en = _err_norm(err, u, un, rtol, atol)
-        if not (en <= 1.0):
-            stats[ST_REJECTED] += 1
-            if not np.isfinite(en):
-                h = hh * 0.2
-            else:
-                h = hh * max(0.2, 0.9 * en ** -0.2)
-            if h < 1e-14 * max(1.0, abs(t)):
-                stats[ST_RHS] += nrhs
-                stats[ST_T] = t
-                return UNDERFLOW, k
-            continue
-        switch(t + hh, un, args, g1)
-        th, kk = _locate(switch, args, t, hh, u, f0, un, k7, g0, g1, ui, gi)
-        event = False
-        if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
-            landing = False
-            a, fa, b, fb, side = 0.0, g0[kk], hh, g1[kk], 0
-            hs = th * hh
-            for _ in range(16):
-                _dp5_step(rhs, args, t, u, f0, hs, k2, k3, k4, k5, k6, k7, tmp, un, err)
-                switch(t + hs, un, args, g1)
-                nrhs += 6
-                fc = g1[kk]
-                if fc == 0.0:
-                    break
-                a, fa, b, fb, side = _illinois_next(a, fa, b, fb, hs, fc, side)
-                if b - a <= 1e-13 * hh:
-                    break
-                hs = (a * fb - b * fa) / (fb - fa)
-            hh = hs
-            _force_sign(g0, g1, kk, g0[kk])
-            stats[ST_EVENTS] += 1
-            event = True
-        elif kk >= 0:
-            _force_sign(g0, g1, kk, g0[kk])
-            event = True
-        else:
-            _record(g0, g1)
-        fac = 5.0 if en < 1e-10 else min(5.0, max(0.2, 0.9 * en ** -0.2))
-        hnew = min(hh * fac, hmax)
-        h = max(h, hnew) if landing else hnew
-        h = min(h, hmax)
-        t = t_next if landing else t + hh
-        for i in range(n):
-            u[i] = un[i]
-            f0[i] = k7[i]
-        if event:
-            freeze(t, u, g0, args)
-            rhs(t, u, args, f0)
-            nrhs += 1
-        stats[ST_ACCEPTED] += 1
-        if not _all_finite(u):
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return NONFINITE, k
-        if guard(t, u, args) >= 0:
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return GUARD, k
-        if landing:
-            out_t[k] = t
-            for i in range(n):
-                out_u[k, i] = u[i]
-            k += 1
-    stats[ST_RHS] += nrhs
-    stats[ST_H] = h
-    stats[ST_T] = t
-    return OK, n_out
-
-
 # ----------------------------------------------------------------------------- Rosenbrock
 @njit
 def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, dfdt, out, err):
@@ -495,26 +382,64 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
     return True
 
 
-@njit
-def run_rosenbrock(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch, t0, u, dt_out, n_out, rtol,
-                   atol, h0, hmax, max_steps, out_t, out_u, stats):
-    """Adaptive linearly implicit Rosenbrock(-W) integration with tableau ``tab``.
+# ----------------------------------------------------------------------------- adaptive driver
+ADAPTIVE_DOPRI5, ADAPTIVE_ROSENBROCK = 0, 1
 
-    ``rosw3`` (ROS34PW2: order 3, W-method, L-stable) or ``rodas5`` (Rodas5P: order 5,
-    embedded 4, both stiffly accurate; needs the exact Jacobian).  One factorisation
-    per step, no Newton iterations.
+
+@njit(cache=True)
+def no_wprep(t, u, f, hg, args, work, dfdt):
+    """A ``wprep`` for problems without a Jacobian (explicit methods only)."""
+    return False
+
+
+@njit(cache=True)
+def no_wsolve(work, r, out, args):
+    """A ``wsolve`` for problems without a Jacobian (explicit methods only)."""
+    return None
+
+
+@njit
+def _adaptive_step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B, out, err, f1):
+    """One step of the adaptive ``method`` (DOPRI5, or Rosenbrock with ``tab``) from
+    (t, u): the new state ``out``, the error estimate ``err`` and f1 = f(t+h, out).
+    Returns False if the step could not be taken (singular W-operator)."""
+    n = u.size
+    if method == ADAPTIVE_DOPRI5:
+        _dp5_step(rhs, args, t, u, f0, h, B[0], B[1], B[2], B[3], B[4], B[5], B[6], out, err)
+        for i in range(n):
+            f1[i] = B[5, i]           # FSAL: the last stage is f(t+h, out)
+        return True
+    ns = tab[2].size
+    if not _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B[:ns], B[ns], B[ns + 1], B[ns + 2],
+                    B[ns + 3], out, err):
+        return False
+    rhs(t + h, out, args, f1)
+    return True
+
+
+@njit
+def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch, t0, u, dt_out, n_out,
+                 rtol, atol, h0, hmax, max_steps, out_t, out_u, stats):
+    """Adaptive integration with step-size control, located events and exact landing on
+    the output times ``t0 + k*dt_out``.
+
+    ``method``: :data:`ADAPTIVE_DOPRI5` (Dormand-Prince 5(4), FSAL) or
+    :data:`ADAPTIVE_ROSENBROCK` (the linearly implicit Rosenbrock(-W) tableau ``tab``:
+    ``rosw3`` = ROS34PW2, order 3(2), W-method, L-stable; ``rodas5`` = Rodas5P, order
+    5(4), both solutions stiffly accurate, needs the exact Jacobian).  The error norm is
+    the RMS of e_i / (atol_i + rtol·max(|u_i|, |u_new,i|)); a step is accepted when it is
+    ≤ 1, and the next step is h·min(fac_max, max(0.2, 0.9·err^(−1/(q+1)))) with q the
+    order of the embedded solution.
     """
     n = u.size
-    ns = tab[2].size
-    q = tab[7]
+    if method == ADAPTIVE_DOPRI5:
+        ns, q, facmax = 7, 4, 5.0
+    else:
+        ns, q, facmax = tab[2].size, tab[7], 4.0 if tab[7] < 3 else 5.0
     expo = -1.0 / (q + 1.0)
     f0 = np.empty(n)
     f1 = np.empty(n)
-    Us = np.empty((ns, n))
-    tmp = np.empty(n)
-    fs = np.empty(n)
-    r = np.empty(n)
-    dfdt = np.empty(n)
+    B = np.empty((ns + 4, n))
     un = np.empty(n)
     err = np.empty(n)
     ui = np.empty(n)
@@ -541,7 +466,7 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n
         if t + hh >= t_next - 1e-12 * dt_out:
             hh = t_next - t
             landing = True
-        ok = _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, Us, tmp, fs, r, dfdt, un, err)
+        ok = _adaptive_step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, B, un, err, f1)
         nrhs += ns - 1
         nsteps += 1
         en = _err_norm(err, u, un, rtol, atol) if ok else np.inf
@@ -556,17 +481,16 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n
                 stats[ST_T] = t
                 return UNDERFLOW, k
             continue
-        rhs(t + hh, un, args, f1)
         switch(t + hh, un, args, g1)
-        nrhs += 1
         th, kk = _locate(switch, args, t, hh, u, f0, un, f1, g0, g1, ui, gi)
         event = False
         if kk >= 0 and th > _THETA_EPS and th < 1.0 - _THETA_EPS:
+            # land on the crossing: iterate the step length with the method's own step
             landing = False
             a, fa, b, fb, side = 0.0, g0[kk], hh, g1[kk], 0
             hs = th * hh
             for _ in range(16):
-                _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hs, Us, tmp, fs, r, dfdt, un, err)
+                _adaptive_step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, hs, B, un, err, f1)
                 switch(t + hs, un, args, g1)
                 nrhs += ns - 1
                 fc = g1[kk]
@@ -585,7 +509,7 @@ def run_rosenbrock(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n
             event = True
         else:
             _record(g0, g1)
-        fac = 5.0 if en < 1e-12 else min(5.0, max(0.2, 0.9 * en ** expo))
+        fac = facmax if en < 1e-12 else min(facmax, max(0.2, 0.9 * en ** expo))
         hnew = min(hh * fac, hmax)
         h = max(h, hnew) if landing else hnew
         h = min(h, hmax)

@@ -148,17 +148,23 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
                                float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
-    if options.method == "dopri5":
-        return kernels.run_dopri5(problem.rhs, problem.switch, problem.guard, problem.freeze, problem.args,
-                                  problem.n_switch,
-                                  float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax, options.max_steps,
-                                  out_t, out_u, st)
-    if problem.wprep is None:
+    method, tab = _adaptive(options.method)
+    if method == kernels.ADAPTIVE_ROSENBROCK and problem.wprep is None:
         raise InputError("run.method", options.method, "this problem provides no Jacobian; use rk4 or dopri5")
-    return kernels.run_rosenbrock(problem.rhs, problem.wprep, problem.wsolve, problem.switch, problem.guard,
-                                  problem.freeze, problem.args, problem.work, ROSENBROCK_TABLEAUS[options.method],
-                                  problem.n_switch, float(t0), u, dt_out, n_out, options.rtol, atol, h0, hmax,
-                                  options.max_steps, out_t, out_u, st)
+    wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
+    wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
+    work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
+    return kernels.run_adaptive(method, problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
+                                problem.args, work, tab, problem.n_switch, float(t0), u, dt_out, n_out, options.rtol,
+                                atol, h0, hmax, options.max_steps, out_t, out_u, st)
+
+
+def _adaptive(method: str):
+    """Kernel method code and tableau of an adaptive method (the tableau is unused for
+    DOPRI5 but keeps one compiled signature)."""
+    if method == "dopri5":
+        return kernels.ADAPTIVE_DOPRI5, ROSENBROCK_TABLEAUS["rosw3"]
+    return kernels.ADAPTIVE_ROSENBROCK, ROSENBROCK_TABLEAUS[method]
 
 
 def n_samples(duration: float, samples_per_s: float) -> tuple[int, float]:
@@ -194,13 +200,10 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
         else:
             hmax = options.h_max if options.h_max is not None else dt_out
             h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
-            if options.method == "dopri5":
-                status, done = S.run_dopri5(problem.args, problem.n_switch, float(t0), u, dt_out, n_out,
-                                            options.rtol, atol, h0, hmax, options.max_steps, out_t, out_u, st)
-            else:
-                status, done = S.run_rosenbrock(problem.args, problem.work, ROSENBROCK_TABLEAUS[options.method],
-                                                problem.n_switch, float(t0), u, dt_out, n_out, options.rtol, atol,
-                                                h0, hmax, options.max_steps, out_t, out_u, st)
+            method, tab = _adaptive(options.method)
+            status, done = S.run_adaptive(method, problem.args, problem.work, tab, problem.n_switch, float(t0), u,
+                                          dt_out, n_out, options.rtol, atol, h0, hmax, options.max_steps, out_t,
+                                          out_u, st)
     else:
         status, done = _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st)
     stats = {"accepted_steps": int(st[0]), "rejected_steps": int(st[1]), "rhs_evaluations": int(st[2]),

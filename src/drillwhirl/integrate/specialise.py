@@ -25,7 +25,7 @@ from pathlib import Path
 from . import kernels
 
 CALLABLES = ("rhs", "switch", "guard", "freeze", "wprep", "wsolve")
-KERNELS = ("_locate", "_rk4_step", "run_rk4", "_dp5_step", "run_dopri5", "_rb_step", "run_rosenbrock")
+KERNELS = ("_locate", "_rk4_step", "run_rk4", "_dp5_step", "_rb_step", "_adaptive_step", "run_adaptive")
 
 
 class _Strip(ast.NodeTransformer):
@@ -64,6 +64,7 @@ def _source(model_module: str) -> str:
             keep.append(_Strip().visit(node))
     shared = [n for n in vars(kernels) if not n.startswith("__") and n not in KERNELS
               and not inspect.ismodule(getattr(kernels, n)) and n not in ("annotations",)
+              and n not in ("no_wprep", "no_wsolve", "no_freeze")
               and not (inspect.isfunction(getattr(kernels, n)))]
     helpers = ["_hermite", "_all_finite", "_err_norm", "_force_sign", "_illinois_next", "_record", "_start_record"]
     head = [
@@ -84,7 +85,7 @@ _LOCK = threading.Lock()  # one thread at a time: CPython 3.11's ast is not thre
 
 def specialise(model_module: str):
     """The kernels of :mod:`.kernels` bound to ``model_module``'s callables (a module
-    whose functions ``run_rk4``, ``run_dopri5``, ``run_rosenbrock`` take the same
+    whose functions ``run_rk4`` and ``run_adaptive`` take the same
     arguments as the generic kernels minus the callables).  Thread-safe."""
     with _LOCK:
         return _specialise(model_module)
