@@ -130,8 +130,12 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         client.close()
         if cluster is not None:
             cluster.close()
+    run_warnings = []
     for s_ in summaries:
         log(f"  {s_['label']}: {s_['steps']} speed steps in {s_['wall_s']:.1f} s")
+        for w in s_.get("warnings", []):
+            log(f"  warning ({s_['label']}): {w}")
+            run_warnings.append(f"{s_['label']}: {w}")
     summaries += [{"label": f"map {k}", "steps": int(v.sizes["speed"] * v.sizes[v.attrs["parameter"]]),
                    "wall_s": map_wall[k],
                    "integrator_steps": 0} for k, v in maps.items()]
@@ -213,6 +217,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         "§3.1: with Table 3 as printed the string weighs about 2.32 MN, so the stated 3.5 MN hook load leaves it all "
         "in tension; we report the minimum hook load our model gives instead of tuning the data.",
     ]
+    notes += [f"Warning raised by the run {w}" for w in run_warnings]
     md = markdown("drillwhirl — reproduction of the reference study", intro, tables, claims, figure_list, notes, out)
     (out / "report.md").write_text(md)
     (out / "report.html").write_text(html_page("drillwhirl — reproduction of the reference study", intro, tables,

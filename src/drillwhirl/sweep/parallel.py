@@ -29,7 +29,8 @@ class SweepJob:
 
 
 def run_sweep_job(job: SweepJob) -> dict:
-    """Run one job in the current process; returns a summary (wall time, steps, file)."""
+    """Run one job in the current process; returns a summary (wall time, steps, file, and
+    the :class:`~drillwhirl.errors.DrillwhirlWarning` messages it raised)."""
     import time
 
     from ..case import load_case
@@ -47,10 +48,18 @@ def run_sweep_job(job: SweepJob) -> dict:
         c = case_from_table(table, c.source + " (patched: " + ", ".join(
             f"{s_}.{k}" for s_, v in job.patch.items() for k in v) + ")")
     spec = sweep_spec(c, **job.spec)
-    ds = run_case_sweep(c, excite_mode=job.excite_mode, spec=spec, run_over=job.run, hook_load_n=job.hook_load_n)
+    import warnings
+
+    from ..errors import DrillwhirlWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", DrillwhirlWarning)
+        ds = run_case_sweep(c, excite_mode=job.excite_mode, spec=spec, run_over=job.run,
+                            hook_load_n=job.hook_load_n)
     write_dataset(ds, job.out)
     return {"label": job.label or job.out, "out": job.out, "wall_s": time.perf_counter() - t0,
-            "steps": int(ds.sizes["step"]), "integrator_steps": int(ds.attrs.get("solver_accepted_steps", 0))}
+            "steps": int(ds.sizes["step"]), "integrator_steps": int(ds.attrs.get("solver_accepted_steps", 0)),
+            "warnings": sorted({str(w.message) for w in caught if issubclass(w.category, DrillwhirlWarning)})}
 
 
 def run_jobs(fn: Callable, jobs: list, workers: int | None = None, scheduler: str | None = None,
