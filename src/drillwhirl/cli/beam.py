@@ -16,20 +16,9 @@ import numpy as np
 
 from ..errors import DrillwhirlError, InputError
 from ..units import parse_quantity, parse_range
+from .options import int_option
 
 __all__ = ["beam", "COMMANDS"]
-
-
-def _int_option(text: str | None, field: str, minimum: int) -> int | None:
-    if text is None:
-        return None
-    try:
-        n = int(str(text).strip())
-    except ValueError:
-        raise InputError(field, text, f"an integer >= {minimum}") from None
-    if n < minimum:
-        raise InputError(field, text, f"an integer >= {minimum}")
-    return n
 
 
 def _num(x: float) -> float | None:
@@ -55,8 +44,8 @@ def _run(case, hook_load, hook_loads, modes, geometric, elements, out, as_json) 
     else:
         a, b, n = parse_range(hook_loads, "force", "--hook-loads")
         h = np.linspace(a, b, n)
-    n_modes = _int_option(modes, "--modes", 1)
-    n_el = _int_option(elements, "--elements", 1)
+    n_modes = int_option(modes, "--modes", 1)
+    n_el = int_option(elements, "--elements", 1)
     if geometric not in GEOMETRIC_CHOICES:
         raise InputError("--geometric", geometric, f"one of {', '.join(GEOMETRIC_CHOICES)}")
     if out is not None and not Path(out).parent.is_dir():

@@ -5,13 +5,13 @@ import json
 import math
 import os
 import shutil
-from pathlib import Path
 
 import click
 import numpy as np
 
 from ..errors import InputError
 from ..units import parse_quantity
+from .options import netcdf_out
 
 
 def _speed(value, name):
@@ -20,15 +20,6 @@ def _speed(value, name):
 
 def _time(value, name):
     return None if value is None else parse_quantity(value, "time", name)
-
-
-def _out_path(out: str) -> Path:
-    p = Path(out)
-    if p.exists() and p.is_dir():
-        raise InputError("--out", out, "a file path (FILE.nc), not a directory")
-    if p.suffix not in (".nc", ".nc4"):
-        raise InputError("--out", out, "a netCDF file name ending in .nc")
-    return p
 
 
 @click.command("cases")
@@ -127,7 +118,7 @@ def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, metho
     from ..sweep.io import write_dataset
     from ..sweep.study import run_case_sweep, sweep_spec
 
-    outp = _out_path(out)
+    outp = netcdf_out(out)
     c = load_case(case_name)
     spec = sweep_spec(c, start_hz=_speed(start, "--start"), stop_hz=_speed(stop, "--stop"),
                       step_hz=_speed(step, "--step"), dwell_s=_time(dwell, "--dwell"), direction=direction)

@@ -2,32 +2,11 @@
 parameter), one constant-speed run per cell, on Dask worker processes."""
 from __future__ import annotations
 
-from pathlib import Path
 
 import click
 
 from ..errors import InputError
-
-
-def _map_out(out: str) -> Path:
-    p = Path(out)
-    if p.exists() and p.is_dir():
-        raise InputError("--out", out, "a file path (MAP.nc), not a directory")
-    if p.suffix not in (".nc", ".nc4"):
-        raise InputError("--out", out, "a netCDF file name ending in .nc")
-    return p
-
-
-def _positive_int(text, field: str) -> int | None:
-    if text is None:
-        return None
-    try:
-        v = int(str(text))
-    except ValueError:
-        raise InputError(field, text, "an integer >= 1") from None
-    if v < 1:
-        raise InputError(field, text, "an integer >= 1")
-    return v
+from .options import int_option, netcdf_out
 
 
 @click.command("map")
@@ -59,7 +38,7 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
     from ..map.run import MapSpec, cells_path, run_map
 
-    outp = _map_out(out)
+    outp = netcdf_out(out, "MAP.nc")
     if (hook_loads is None) == (param is None):
         raise InputError("--hook-loads/--param", hook_loads or param, "exactly one of --hook-loads START:STOP:COUNT "
                                                                       "or --param NAME=START:STOP:COUNT")
@@ -73,7 +52,7 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
             raise InputError("--param", param, "use --hook-loads for hook loads")
     if initial not in KINDS:
         raise InputError("--initial", initial, f"one of {', '.join(KINDS)}")
-    n_workers = _positive_int(workers, "--workers")
+    n_workers = int_option(workers, "--workers")
     if serial and (n_workers is not None or scheduler):
         raise InputError("--serial", True, "not together with --workers or --scheduler")
     if n_workers is not None and scheduler:
@@ -83,8 +62,8 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     if hook is not None and p.name == "hook_load":
         raise InputError("--hook-load", hook_load, "only with --param (the map already varies the hook load)")
     dt_s = None if dt is None else parse_time(dt, "--dt")
-    n_stab = _positive_int(stabilisers, "--stabilisers")
-    mode = _positive_int(excite_mode, "--excite-mode")
+    n_stab = int_option(stabilisers, "--stabilisers")
+    mode = int_option(excite_mode, "--excite-mode")
     case = load_case(case_name)
     spec = MapSpec(case=case, speeds_hz=tuple(float(v) for v in sp), parameter=p.name,
                    values=tuple(float(v) for v in values), dwell_s=dwell_s, initial=initial, hook_load_n=hook,
