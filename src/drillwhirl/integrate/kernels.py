@@ -194,6 +194,26 @@ def _illinois_next(a, fa, b, fb, c, fc, side):
     return a, fa, b, fb, side
 
 
+@njit
+def _begin(rhs, switch, freeze, args, t0, u, g0, f0):
+    """Start of an integration: record the switching functions, freeze the model's mode
+    from them and evaluate f(t0, u)."""
+    switch(t0, u, args, g0)
+    _start_record(g0)
+    freeze(t0, u, g0, args)
+    rhs(t0, u, args, f0)
+
+
+@njit
+def _admissible(guard, t, u, args):
+    """OK, NONFINITE (a non-finite component) or GUARD (the model's guard tripped)."""
+    if not _all_finite(u):
+        return NONFINITE
+    if guard(t, u, args) >= 0:
+        return GUARD
+    return OK
+
+
 # ----------------------------------------------------------------------------- RK4
 @njit(fastmath={"contract"})
 def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
@@ -230,10 +250,7 @@ def run_rk4(rhs, switch, guard, freeze, args, n_switch, t0, u, h, stride, n_out,
     g0 = np.empty(n_switch)
     g1 = np.empty(n_switch)
     gi = np.empty(n_switch)
-    switch(t0, u, args, g0)
-    _start_record(g0)
-    freeze(t0, u, g0, args)
-    rhs(t0, u, args, f0)
+    _begin(rhs, switch, freeze, args, t0, u, g0, f0)
     nrhs = 1
     t = t0
     for k in range(n_out):
@@ -293,14 +310,11 @@ def run_rk4(rhs, switch, guard, freeze, args, n_switch, t0, u, h, stride, n_out,
                     f0[i] = f1[i]
                 break
             stats[ST_ACCEPTED] += 1
-        if not _all_finite(u):
+        bad = _admissible(guard, t, u, args)
+        if bad != OK:
             stats[ST_RHS] += nrhs
             stats[ST_T] = t
-            return NONFINITE, k
-        if guard(t, u, args) >= 0:
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return GUARD, k
+            return bad, k
         out_t[k] = t
         for i in range(n):
             out_u[k, i] = u[i]
@@ -446,10 +460,7 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, 
     g0 = np.empty(n_switch)
     g1 = np.empty(n_switch)
     gi = np.empty(n_switch)
-    switch(t0, u, args, g0)
-    _start_record(g0)
-    freeze(t0, u, g0, args)
-    rhs(t0, u, args, f0)
+    _begin(rhs, switch, freeze, args, t0, u, g0, f0)
     nrhs = 1
     t = t0
     h = min(h0, hmax)
@@ -522,14 +533,11 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, 
             rhs(t, u, args, f0)
             nrhs += 1
         stats[ST_ACCEPTED] += 1
-        if not _all_finite(u):
+        bad = _admissible(guard, t, u, args)
+        if bad != OK:
             stats[ST_RHS] += nrhs
             stats[ST_T] = t
-            return NONFINITE, k
-        if guard(t, u, args) >= 0:
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return GUARD, k
+            return bad, k
         if landing:
             out_t[k] = t
             for i in range(n):

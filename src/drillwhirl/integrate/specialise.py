@@ -25,7 +25,7 @@ from pathlib import Path
 from . import kernels
 
 CALLABLES = ("rhs", "switch", "guard", "freeze", "wprep", "wsolve")
-KERNELS = ("_locate", "_rk4_step", "run_rk4", "_dp5_step", "_rb_step", "_adaptive_step", "run_adaptive")
+KERNELS = ("_locate", "_begin", "_admissible", "_rk4_step", "run_rk4", "_dp5_step", "_rb_step", "_adaptive_step", "run_adaptive")
 
 
 class _Strip(ast.NodeTransformer):
