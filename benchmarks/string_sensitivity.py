@@ -33,7 +33,7 @@ def linear_amplitude(chain, speed_hz: float) -> float:
 
     modes = lateral_modes(chain)
     phi = modes.shapes[:, 0]
-    w1 = 2 * math.pi * modes.frequencies_hz[0]
+    w1 = 2 * math.pi * modes.frequency_hz[0]
     om = 2 * math.pi * speed_hz
     mt = chain.lateral_mass
     return abs(float(om**2 * np.sum(chain.unbalance) / (np.sum(np.abs(mt * phi)) * (w1**2 - om**2))))

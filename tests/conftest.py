@@ -28,8 +28,8 @@ def paper_chain(paper_case):
 @pytest.fixture(scope="session")
 def mode1_updown(paper_case):
     """Coarse mode-1 study (run-up then run-down), the sweep Dataset."""
-    from drillwhirl.case.case import SweepSpec
-    from drillwhirl.sweep.study import run_case_sweep
+    from drillwhirl.sweep.programme import SweepSpec
+    from drillwhirl.study import run_case_sweep
 
     spec = SweepSpec(start_hz=0.096, stop_hz=0.4, step_hz=MODE1_STEP_HZ, dwell_s=500.0, direction="up-down")
     return run_case_sweep(paper_case, excite_mode=1, spec=spec)

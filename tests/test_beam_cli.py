@@ -7,15 +7,13 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
+from drillwhirl import load_string, open_dataset, write_dataset
 from drillwhirl.beam import (
     assemble,
     beam_dataset,
-    load_string,
     min_hook_load,
-    open_beam_dataset,
     string_from_dataset,
     string_weight,
-    write_netcdf,
 )
 
 
@@ -100,7 +98,7 @@ def test_hook_loads_out_writes_reopenable_dataset(tmp_path, paper):
     assert r.exit_code == 0, r.output
     assert out.is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["beam.nc"]  # no temp files left
-    ds = open_beam_dataset(out)
+    ds = open_dataset(out, "beam")
     assert ds.attrs["drillwhirl_kind"] == "beam"
     assert ds.sizes["hook_load"] == 11 and ds.sizes["mode"] == 5
     np.testing.assert_allclose(ds["hook_load"], np.linspace(1.5e6, 4e6, 11))
@@ -110,7 +108,7 @@ def test_hook_loads_out_writes_reopenable_dataset(tmp_path, paper):
 @pytest.mark.parametrize(
     "args,pattern",
     [
-        (["--hook-load", "3.5GN"], r"--hook-load = '3\.5GN': unknown unit 'GN'"),
+        (["--hook-load", "3.5XN"], r"--hook-load = '3\.5XN': unknown unit 'XN'"),
         (["--hook-load", "lots"], r"--hook-load = 'lots'"),
         (["--hook-loads", "1MN:2MN"], r"--hook-loads = '1MN:2MN': START:STOP:COUNT"),
         (["--hook-loads", "2MN:1MN:5"], r"--hook-loads .*STOP must be greater"),
@@ -199,8 +197,8 @@ def test_first_mode_antinode_moves_up_with_hook_load(ds):
 
 
 def test_netcdf_round_trip_is_lossless(ds, tmp_path):
-    p = write_netcdf(ds, tmp_path / "b.nc")
-    back = open_beam_dataset(p)
+    p = write_dataset(ds, tmp_path / "b.nc")
+    back = open_dataset(p, "beam")
     xr.testing.assert_identical(ds, back)
     with xr.open_dataset(p) as raw:  # plain xarray reads it too
         assert raw.attrs["drillwhirl_kind"] == "beam"
@@ -215,7 +213,7 @@ def test_write_netcdf_is_atomic(ds, tmp_path, monkeypatch):
 
     monkeypatch.setattr(xr.Dataset, "to_netcdf", boom)
     with pytest.raises(RuntimeError):
-        write_netcdf(ds, final)
+        write_dataset(ds, final)
     assert final.read_bytes() == b"old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["b.nc"]
 

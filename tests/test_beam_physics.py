@@ -10,13 +10,13 @@ import numpy as np
 import pytest
 import scipy.linalg as sla
 
+from drillwhirl import load_string
 from drillwhirl.beam import (
     DrillString,
     Section,
     assemble,
     build_parts,
     frequency_sweep,
-    load_string,
     lowest_eigenvalue,
     min_hook_load,
     natural_frequencies,

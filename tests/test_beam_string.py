@@ -5,11 +5,11 @@ import math
 import numpy as np
 import pytest
 
+from drillwhirl import load_string
 from drillwhirl.beam import (
     DrillString,
     Section,
     axial_force,
-    load_string,
     mesh,
     neutral_point,
     string_from_table,

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
-from drillwhirl.case.case import case_from_table, load_case, preset_text
+from drillwhirl.case import case_from_table, load_case, preset_text
 from drillwhirl.errors import InputError
 
 BASE = preset_text("paper-two-disc")
@@ -82,7 +82,7 @@ def test_api_rejects_bad_programmes_and_options(paper_case):
     from drillwhirl.model.initial import initial_state
     from drillwhirl.sweep.programme import hold, stepped
     from drillwhirl.sweep.runner import RunOptions
-    from drillwhirl.sweep.study import sweep_spec
+    from drillwhirl.study import sweep_spec
 
     with pytest.raises(InputError, match=r"^sweep\.start_hz"):
         stepped(0.5, 0.4, 0.01, 100.0)

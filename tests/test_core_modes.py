@@ -39,9 +39,9 @@ def test_table1_lateral_modes(paper_chain):
     w2 = eig2(K1 + KC, -KC, K2 + KC, mt, mt)
     f_exact = np.sqrt(w2) / (2 * math.pi)
     modes = lateral_modes(paper_chain)
-    np.testing.assert_allclose(modes.frequencies_hz, f_exact, rtol=1e-12)
+    np.testing.assert_allclose(modes.frequency_hz, f_exact, rtol=1e-12)
     # paper: 0.155 Hz and 0.712 Hz (PHYSICS.md; Table 2 prints 0.72), three digits -> 0.5 %
-    np.testing.assert_allclose(modes.frequencies_hz, [0.155, 0.712], rtol=5e-3)
+    np.testing.assert_allclose(modes.frequency_hz, [0.155, 0.712], rtol=5e-3)
     # shapes: in phase and out of phase, normalised to max |φ| = 1
     np.testing.assert_allclose(modes.shapes[:, 0], [1.0, 1.0], atol=1e-12)
     np.testing.assert_allclose(modes.shapes[:, 1], [1.0, -1.0], atol=1e-12)
@@ -55,7 +55,7 @@ def test_table1_torsional_modes(paper_chain):
     w2 = eig2(KT1 + KTC, -KTC, KT2 + KTC, jt, jt)
     f_exact = np.sqrt(w2) / (2 * math.pi)
     tor = torsional_modes(paper_chain)
-    np.testing.assert_allclose(tor.frequencies_hz, f_exact, rtol=1e-12)
+    np.testing.assert_allclose(tor.frequency_hz, f_exact, rtol=1e-12)
     # the shapes solve (K_t - ω² J̃) φ = 0 of the chain written from Table 1
     Kt = np.array([[KT1 + KTC, -KTC], [-KTC, KT2 + KTC]])
     for j in range(2):
@@ -73,10 +73,10 @@ def test_torsional_closed_form_unequal_discs():
                    torsional_stiffness=chain_stiffness([0.3, 0.2], [0.9]))
     jt = ch.polar_inertia + ch.eccentric_mass * ch.eccentricity**2
     w2 = eig2(0.3 + 0.9, -0.9, 0.2 + 0.9, jt[0], jt[1])
-    np.testing.assert_allclose(torsional_modes(ch).frequencies_hz, np.sqrt(w2) / (2 * math.pi), rtol=1e-12)
+    np.testing.assert_allclose(torsional_modes(ch).frequency_hz, np.sqrt(w2) / (2 * math.pi), rtol=1e-12)
     mt = ch.mass + ch.eccentric_mass
     w2l = eig2(2.0 + 7.0, -7.0, 0.5 + 7.0, mt[0], mt[1])
-    np.testing.assert_allclose(lateral_modes(ch).frequencies_hz, np.sqrt(w2l) / (2 * math.pi), rtol=1e-12)
+    np.testing.assert_allclose(lateral_modes(ch).frequency_hz, np.sqrt(w2l) / (2 * math.pi), rtol=1e-12)
 
 
 def test_modes_cli_json_matches_closed_form():

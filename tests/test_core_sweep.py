@@ -10,7 +10,7 @@ import pytest
 import xarray as xr
 from click.testing import CliRunner
 
-from drillwhirl.sweep.io import open_dataset, write_dataset
+from drillwhirl.netcdf import open_dataset, write_dataset
 
 
 def test_friction_never_supplies_power(mode1_updown):

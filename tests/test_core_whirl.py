@@ -14,12 +14,12 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.case.case import SweepSpec
+from drillwhirl.sweep.programme import SweepSpec
 from drillwhirl.integrate.solve import SolverOptions
 from drillwhirl.model.stability import auto_time_step
 from drillwhirl.sweep.programme import hold
 from drillwhirl.sweep.runner import RunOptions, run_programme
-from drillwhirl.sweep.study import run_case_sweep
+from drillwhirl.study import run_case_sweep
 
 R_OVER_DELTA = 0.05 / 0.01           # Table 1
 FULL = 0.99                          # "continuous contact": wall pushing in >= 99 % of the analysed samples
@@ -173,7 +173,7 @@ def test_halving_slip_velocity_moves_onset_by_at_most_one_step(paper_case, mode1
     spec = SweepSpec(start_hz=0.096, stop_hz=0.4, step_hz=mode1_updown.attrs["sweep_step_hz"], dwell_s=500.0,
                      direction="up")
     half = run_case_sweep(paper_case, spec=spec, chain=chain)
-    assert half.attrs["friction_velocity_m_per_s"] == pytest.approx(paper_case.chain.contact.slip_velocity / 2)
+    assert half.attrs["slip_velocity_m_per_s"] == pytest.approx(paper_case.chain.contact.slip_velocity / 2)
     base = mode1_updown.isel(step=np.flatnonzero(mode1_updown.direction.values == "up"))
     np.testing.assert_allclose(half.speed_hz.values, base.speed_hz.values)
     k_half = onset_index(half, range(half.sizes["step"]))

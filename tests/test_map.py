@@ -161,7 +161,7 @@ def test_cli_map_then_plot(tmp_path):
     assert r2.exit_code == 0, r2.output
     names = sorted(p.name for p in (tmp_path / "figs").iterdir())
     assert names == ["map_quantities.png", "map_regimes.png"]
-    from drillwhirl.sweep.io import open_dataset
+    from drillwhirl.netcdf import open_dataset
 
     ds = open_dataset(out)
     assert ds.attrs["drillwhirl_kind"] == "map" and ds["regime"].dtype == np.int8

@@ -35,7 +35,7 @@ def serial_map(spec):
 
 @pytest.fixture(scope="module")
 def client():
-    from drillwhirl.map.run import open_client
+    from drillwhirl.cluster import open_client
 
     c, cluster = open_client(workers=2)
     yield c
@@ -110,7 +110,7 @@ def test_killed_driver_resumes_computing_only_missing_cells(tmp_path, spec):
     after = {p.name: p.stat().st_mtime_ns for p in cells.glob("*.npz")}
     assert len(after) == 12
     assert {k: after[k] for k in before} == before          # finished cells were not rewritten
-    from drillwhirl.sweep.io import open_dataset
+    from drillwhirl.netcdf import open_dataset
 
     ds = open_dataset(out)
     assert (ds["status"] == 0).all()

@@ -9,14 +9,17 @@ import numpy as np
 import pytest
 
 from drillwhirl.case import load_case
-from drillwhirl.case.case import case_from_table, preset_text
+from drillwhirl.case import case_from_table, preset_text
 from drillwhirl.errors import InputError
 from drillwhirl.model.modes import modal_participation
 from drillwhirl.model.stability import stability_report
-from drillwhirl.reduce.case import STRING_CONTACT_DEFAULTS, reduced_chain
-from drillwhirl.sweep.study import case_chain
+from drillwhirl import ContactLaw
+from drillwhirl.schema import options
+from drillwhirl.study import reduced_chain
+from drillwhirl.study import case_chain
 
 BASE = tomllib.loads(preset_text("paper-drillstring"))
+STRING_CONTACT_DEFAULTS = {o.file_key: o.default_for("string") for o in options(ContactLaw)}
 
 
 def make(**changes):

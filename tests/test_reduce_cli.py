@@ -44,7 +44,7 @@ def test_reduce_options_and_units():
 
 @pytest.mark.parametrize("args, text", [
     (("--hook-load", "800kN"), "minimum hook load"),
-    (("--hook-load", "2.1GN"), "unknown unit"),
+    (("--hook-load", "2.1XN"), "unknown unit"),
     (("--stabilisers", "0"), "--stabilisers"),
 ])
 def test_reduce_errors_are_one_line_exit_2(args, text):

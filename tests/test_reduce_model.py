@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.beam import DrillString, Section, assemble, build_parts, load_string, min_hook_load
+from drillwhirl.beam import DrillString, Section, assemble, build_parts, min_hook_load
+from drillwhirl.case import load_string
 from drillwhirl.errors import InputError
 from drillwhirl.model.chain import DiscChain
 from drillwhirl.model.modes import lateral_modes, modal_participation, tune_to_mode
@@ -170,8 +171,8 @@ def test_eccentric_mass_is_part_of_the_lumped_mass(red5):
     c1 = chain_from_reduction(red5, eccentric_mass_kg=200.0, eccentricity_m=0.05)
     c2 = chain_from_reduction(red5, eccentric_mass_kg=2500.0, eccentricity_m=0.05)
     np.testing.assert_allclose(c1.lateral_mass, red5.lateral_mass_kg)
-    np.testing.assert_allclose(lateral_modes(c1).frequencies_hz, lateral_modes(c2).frequencies_hz, rtol=1e-12)
-    np.testing.assert_allclose(lateral_modes(c1).frequencies_hz, red5.lumped_hz, rtol=1e-12)
+    np.testing.assert_allclose(lateral_modes(c1).frequency_hz, lateral_modes(c2).frequency_hz, rtol=1e-12)
+    np.testing.assert_allclose(lateral_modes(c1).frequency_hz, red5.lumped_hz, rtol=1e-12)
     with pytest.raises(InputError, match=r"stabilisers\.eccentric_mass_kg\[0\]"):
         chain_from_reduction(red5, eccentric_mass_kg=20000.0, eccentricity_m=0.05)
 

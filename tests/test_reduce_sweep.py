@@ -10,8 +10,8 @@ import xarray as xr
 from drillwhirl.case import load_case
 from drillwhirl.plots import plot_dataset
 from drillwhirl.reduce.onset import contact_onsets
-from drillwhirl.sweep.io import open_dataset, write_dataset
-from drillwhirl.sweep.study import run_case_sweep
+from drillwhirl.netcdf import open_dataset, write_dataset
+from drillwhirl.study import run_case_sweep
 
 
 @pytest.fixture(scope="module")

@@ -136,15 +136,12 @@ def test_classify_broadcasts_and_worst_regime_orders_by_harm():
 
 # ------------------------------------------------------------- real short simulations
 def _hold(chain, speed, dwell, initial="quiescent", offset=1e-4):
-    from drillwhirl.case import load_case
-    from drillwhirl.case.case import run_options
+    from drillwhirl import hold, load_case, run_programme
     from drillwhirl.model.stability import auto_time_step
-    from drillwhirl.sweep.programme import hold
-    from drillwhirl.sweep.runner import run_programme
 
-    run = dict(load_case("paper-two-disc").run)
-    run.update(dt_s=auto_time_step(chain, speed), initial=initial, initial_offset_m=offset)
-    return run_programme(chain, hold(speed, dwell), run_options(run))
+    opts = load_case("paper-two-disc").run.override(dt_s=auto_time_step(chain, speed), initial=initial,
+                                                     initial_offset_m=offset)
+    return run_programme(chain, hold(speed, dwell), opts)
 
 
 def test_simulated_forward_synchronous_orbit_without_contact(paper_chain):
@@ -179,9 +176,9 @@ def test_simulated_forward_rub_impacts_and_stick_slip(paper_chain):
 
 
 def test_sweep_dataset_carries_regime_through_netcdf(tmp_path, paper_case):
-    from drillwhirl.case.case import SweepSpec
-    from drillwhirl.sweep.io import open_dataset, write_dataset
-    from drillwhirl.sweep.study import run_case_sweep
+    from drillwhirl.sweep.programme import SweepSpec
+    from drillwhirl.netcdf import open_dataset, write_dataset
+    from drillwhirl.study import run_case_sweep
 
     ds = run_case_sweep(paper_case, spec=SweepSpec(start_hz=0.1, stop_hz=0.18, step_hz=0.08, dwell_s=200.0,
                                                    direction="up"))

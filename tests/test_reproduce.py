@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from drillwhirl.report import claims as C
-from drillwhirl.sweep.io import open_dataset
+from drillwhirl.netcdf import open_dataset
 
 EXPECTED_FIGURES = [
     "two_disc_mode1/rho_time.png", "two_disc_mode1/waterfall_up.png", "two_disc_mode1/waterfall_down.png",

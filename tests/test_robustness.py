@@ -19,11 +19,11 @@ import xarray as xr
 from click.testing import CliRunner
 
 from drillwhirl.case import load_case
-from drillwhirl.case.case import case_from_table
+from drillwhirl.case import case_from_table
 from drillwhirl.cli.main import main
 from drillwhirl.errors import DivergenceError, InputError, StabilityError
-from drillwhirl.sweep.io import open_dataset
-from drillwhirl.sweep.study import run_case_sweep, sweep_spec
+from drillwhirl.netcdf import open_dataset
+from drillwhirl.study import run_case_sweep, sweep_spec
 
 PRESET = (Path(__file__).resolve().parents[1] / "src/drillwhirl/case/presets/paper-two-disc.toml").read_text()
 
@@ -168,7 +168,7 @@ def test_induced_divergence_stops_with_message_and_keeps_finished_steps():
 def test_two_runs_give_identical_data_variables(tmp_path):
     case = load_case("paper-two-disc")
     spec = sweep_spec(case, start_hz=0.13, stop_hz=0.16, step_hz=0.015, dwell_s=200.0, direction="up-down")
-    from drillwhirl.sweep.io import write_dataset
+    from drillwhirl.netcdf import write_dataset
 
     a = write_dataset(run_case_sweep(case, spec=spec), tmp_path / "a.nc")
     b = write_dataset(run_case_sweep(case, spec=spec), tmp_path / "b.nc")

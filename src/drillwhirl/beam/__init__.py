@@ -12,7 +12,7 @@ Layers, each a small module:
 * :mod:`~drillwhirl.beam.dataset` -- xarray Dataset and netCDF.
 """
 from .analysis import (
-    Modes,
+    StringModes,
     build_parts,
     frequency_sweep,
     lowest_eigenvalue,
@@ -29,7 +29,7 @@ from .axial import (
     weight_on_bit,
     weight_per_length,
 )
-from .dataset import beam_dataset, open_beam_dataset, string_from_dataset, write_netcdf
+from .dataset import beam_dataset, string_from_dataset
 from .elements import (
     GEOMETRIC_CHOICES,
     geometric_matrix,
@@ -44,8 +44,6 @@ from .string import (
     BOUNDARY_CONDITIONS,
     DrillString,
     Section,
-    load_string,
-    preset_names,
     string_from_table,
     string_to_table,
     with_elements,
@@ -57,7 +55,7 @@ __all__ = [
     "DrillString",
     "GEOMETRIC_CHOICES",
     "Mesh",
-    "Modes",
+    "StringModes",
     "Parts",
     "Section",
     "assemble",
@@ -70,15 +68,12 @@ __all__ = [
     "geometric_matrix_averaged",
     "geometric_matrix_exact",
     "geometric_matrix_uniform",
-    "load_string",
     "lowest_eigenvalue",
     "mass_matrix",
     "mesh",
     "min_hook_load",
     "natural_frequencies",
     "neutral_point",
-    "open_beam_dataset",
-    "preset_names",
     "signed_frequency_hz",
     "stiffness_matrix",
     "string_from_dataset",
@@ -89,5 +84,4 @@ __all__ = [
     "weight_on_bit",
     "weight_per_length",
     "with_elements",
-    "write_netcdf",
 ]

@@ -60,7 +60,7 @@ from .string import DrillString
 from .axial import string_weight
 
 __all__ = [
-    "Modes",
+    "StringModes",
     "signed_frequency_hz",
     "build_parts",
     "frequency_sweep",
@@ -79,7 +79,7 @@ def signed_frequency_hz(omega2: ArrayLike) -> NDArray[np.float64]:
 
 
 @dataclass(frozen=True, eq=False)
-class Modes:
+class StringModes:
     """Eigen-solution over one or several hook loads.
 
     Attributes
@@ -151,7 +151,7 @@ def frequency_sweep(
     vectors: bool = True,
     solver: str = "auto",
     chunk: int = 256,
-) -> Modes:
+) -> StringModes:
     """First ``n_modes`` frequencies (and mode vectors) at every hook load.
 
     Parameters
@@ -179,7 +179,7 @@ def frequency_sweep(
 
     Returns
     -------
-    Modes
+    StringModes
         Arrays with a leading hook-load axis.
     """
     if parts is None:
@@ -223,7 +223,7 @@ def frequency_sweep(
             w2[s:s + chunk] = ev[:, :n_modes]
     else:
         raise InputError("solver", solver, "one of auto, subset, batched")
-    return Modes(hook_load_n=h, omega2=w2, frequency_hz=signed_frequency_hz(w2),
+    return StringModes(hook_load_n=h, omega2=w2, frequency_hz=signed_frequency_hz(w2),
                  vectors=vec, parts=parts)
 
 
@@ -236,7 +236,7 @@ def natural_frequencies(
     elements: int | None = None,
     extra_nodes_m: Iterable[float] | None = None,
     parts: Parts | None = None,
-) -> Modes:
+) -> StringModes:
     """First ``n_modes`` bending frequencies (Hz) and mode vectors at one hook load (N).
 
     Same as :func:`frequency_sweep` with a single hook load, with the hook-load axis
@@ -244,7 +244,7 @@ def natural_frequencies(
     """
     r = frequency_sweep(string, [hook_load], n_modes, geometric=geometric, elements=elements,
                         extra_nodes_m=extra_nodes_m, parts=parts)
-    return Modes(hook_load_n=float(r.hook_load_n[0]), omega2=r.omega2[0],
+    return StringModes(hook_load_n=float(r.hook_load_n[0]), omega2=r.omega2[0],
                  frequency_hz=r.frequency_hz[0], vectors=r.vectors[0], parts=r.parts)
 
 

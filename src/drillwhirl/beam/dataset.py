@@ -27,10 +27,7 @@ strings and numbers: ``drillwhirl_kind = "beam"``, the settings, and ``string_to
 """
 from __future__ import annotations
 
-import os
-import tempfile
 import tomllib
-from pathlib import Path
 from typing import Iterable
 
 import numpy as np
@@ -48,8 +45,6 @@ from .string import DrillString, string_from_table, string_to_table
 __all__ = [
     "sample_matrix",
     "beam_dataset",
-    "write_netcdf",
-    "open_beam_dataset",
     "string_from_dataset",
 ]
 
@@ -181,32 +176,6 @@ def beam_dataset(
         ),
     )
     return ds
-
-
-def write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
-    """Write ``ds`` to ``path`` atomically (temp file in the same folder, then ``os.replace``)."""
-    final = Path(path)
-    folder = final.parent if str(final.parent) else Path(".")
-    if not folder.is_dir():
-        raise InputError("--out", str(path), "a file in an existing directory")
-    fd, tmp = tempfile.mkstemp(prefix=f".{final.name}.", suffix=".tmp", dir=folder)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine="netcdf4")
-        os.replace(tmp, final)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return final
-
-
-def open_beam_dataset(path: str | os.PathLike) -> xr.Dataset:
-    """Open a beam netCDF file fully into memory (the file is closed afterwards)."""
-    with xr.open_dataset(path, engine="netcdf4") as ds:
-        out = ds.load()
-    if out.attrs.get("drillwhirl_kind") != "beam":
-        raise InputError("dataset", str(path), "a drillwhirl beam dataset (drillwhirl_kind = 'beam')")
-    return out
 
 
 def string_from_dataset(ds: xr.Dataset) -> DrillString:

@@ -14,7 +14,10 @@ from pathlib import Path
 import click
 import numpy as np
 
+from ..beam import GEOMETRIC_CHOICES, beam_dataset, with_elements
+from ..case import load_string
 from ..errors import DrillwhirlError, InputError
+from ..netcdf import write_dataset
 from ..units import parse_quantity, parse_range
 from .options import int_option
 
@@ -27,14 +30,6 @@ def _num(x: float) -> float | None:
 
 
 def _run(case, hook_load, hook_loads, modes, geometric, elements, out, as_json) -> None:
-    from ..beam import (
-        GEOMETRIC_CHOICES,
-        beam_dataset,
-        load_string,
-        with_elements,
-        write_netcdf,
-    )
-
     if (hook_load is None) == (hook_loads is None):
         raise InputError("--hook-load", hook_load if hook_load is not None else hook_loads,
                          "give exactly one of --hook-load NEWTONS (e.g. 3.5MN) or "
@@ -60,7 +55,7 @@ def _run(case, hook_load, hook_loads, modes, geometric, elements, out, as_json) 
             raise InputError("--modes", n_modes, exc.allowed) from None
         raise
     if out is not None:
-        write_netcdf(ds, out)
+        write_dataset(ds, out)
 
     force = ds["axial_force_n"].values
     npt = ds["neutral_point_m"].values

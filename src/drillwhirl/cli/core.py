@@ -9,7 +9,14 @@ import shutil
 import click
 import numpy as np
 
-from ..errors import InputError
+from ..case import load_case, preset_names, read_case_text
+from ..errors import DivergenceError, InputError
+from ..integrate.solve import SolverOptions
+from ..model.modes import lateral_modes, modal_participation, torsional_modes
+from ..netcdf import write_dataset
+from ..schema import choices
+from ..study import case_chain, run_case_sweep, sweep_spec
+from ..sweep.programme import SweepSpec
 from ..units import parse_quantity
 from .options import netcdf_out
 
@@ -25,8 +32,6 @@ def _time(value, name):
 @click.command("cases")
 def cases() -> None:
     """List the preset cases."""
-    from ..case import load_case, preset_names
-
     for name in preset_names():
         c = load_case(name)
         click.echo(f"{name:22s} {c.description}")
@@ -41,8 +46,6 @@ def case() -> None:
 @click.argument("name")
 def case_show(name: str) -> None:
     """Print a preset (or case file) as a TOML case file to copy and edit."""
-    from ..case import load_case, read_case_text
-
     text, _ = read_case_text(name)
     load_case(name)  # it must validate
     click.echo(text, nl=False)
@@ -55,10 +58,6 @@ def case_show(name: str) -> None:
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
     """Natural frequencies and mode shapes of the linearised chain without contact (Table 2)."""
-    from ..case import load_case
-    from ..model.modes import lateral_modes, modal_participation, torsional_modes
-    from ..sweep.study import case_chain
-
     c = load_case(case_name)
     h = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
     chain, _ = case_chain(c, excite_mode, h)
@@ -67,9 +66,9 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
     out = {
         "case": c.name,
         "n_disc": chain.n,
-        "lateral_hz": lat.frequencies_hz.tolist(),
+        "lateral_hz": lat.frequency_hz.tolist(),
         "lateral_shapes": lat.shapes.T.tolist(),
-        "torsional_hz": tor.frequencies_hz.tolist(),
+        "torsional_hz": tor.frequency_hz.tolist(),
         "torsional_shapes": tor.shapes.T.tolist(),
         "modal_participation": modal_participation(chain).tolist(),
         "eccentricity_m": np.asarray(chain.eccentricity).tolist(),
@@ -95,9 +94,9 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
 @click.option("--stop", default=None, help="Last speed (Hz or rpm).")
 @click.option("--step", default=None, help="Speed increment (Hz or rpm).")
 @click.option("--dwell", default=None, help="Time at each speed (s).")
-@click.option("--direction", type=click.Choice(["up", "down", "up-down"]), default=None)
+@click.option("--direction", type=click.Choice(choices(SweepSpec, "direction")), default=None)
 @click.option("--dt", default=None, help="Time step (s) of rk4; 'auto' (default) picks a safe one.")
-@click.option("--method", type=click.Choice(["rk4", "rodas5", "rosw3", "dopri5"]), default=None)
+@click.option("--method", type=click.Choice(choices(SolverOptions, "method")), default=None)
 @click.option("--rtol", type=float, default=None, help="Relative tolerance of the adaptive methods.")
 @click.option("--samples-per-s", type=float, default=None, help="Integrator output rate (Hz).")
 @click.option("--save-samples-per-s", type=float, default=None, help="Rate of the saved time series (Hz).")
@@ -113,11 +112,6 @@ def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, metho
           save_samples_per_s, hook_load, stabilisers, checkpoint, resume, allow_unstable_dt, adapt_dt, progress,
           out) -> None:
     """Run a stepped speed sweep (run-up, run-down) and write the result Dataset."""
-    from ..case import load_case
-    from ..errors import DivergenceError
-    from ..sweep.io import write_dataset
-    from ..sweep.study import run_case_sweep, sweep_spec
-
     outp = netcdf_out(out)
     c = load_case(case_name)
     spec = sweep_spec(c, start_hz=_speed(start, "--start"), stop_hz=_speed(stop, "--stop"),

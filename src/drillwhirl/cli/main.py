@@ -12,6 +12,8 @@ import warnings
 import click
 
 from ..errors import DrillwhirlError, DrillwhirlWarning
+from . import beam, core, plot, reduce, reproduce
+from . import map as map_cmd
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
@@ -37,22 +39,9 @@ def main() -> None:
     """Drillstring-borehole whirl: modes, sweeps, spectra, FE string, maps, reproduction."""
 
 
-def _register() -> None:
-    from . import beam, core, plot
-
-    for mod in (core, beam, plot):
-        for cmd in mod.COMMANDS:
-            main.add_command(cmd)
-    for name in ("reduce", "map", "reproduce"):  # later layers register here when present
-        try:
-            mod = __import__(f"drillwhirl.cli.{name}", fromlist=["COMMANDS"])
-        except ModuleNotFoundError:
-            continue
-        for cmd in mod.COMMANDS:
-            main.add_command(cmd)
-
-
-_register()
+for _mod in (core, beam, plot, reduce, map_cmd, reproduce):
+    for _cmd in _mod.COMMANDS:
+        main.add_command(_cmd)
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

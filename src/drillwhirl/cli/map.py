@@ -3,9 +3,20 @@ parameter), one constant-speed run per cell, on Dask worker processes."""
 from __future__ import annotations
 
 
+import json
+import logging
+
 import click
 
+from ..case import load_case
 from ..errors import InputError
+from ..map.analysis import backward_speed_range
+from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
+from ..map.run import cells_path, run_map
+from ..map.spec import MapSpec
+from ..model.initial import KINDS
+from ..netcdf import write_dataset
+from ..units import parse_quantity
 from .options import int_option, netcdf_out
 
 
@@ -30,14 +41,6 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
             excite_mode, dt, progress, out) -> None:
     """Compute a regime map over rotary speed × hook load (string cases) or × a case
     parameter, resuming from OUT.cells/ if it was interrupted."""
-    from ..case import load_case
-    from ..model.initial import KINDS
-    from ..sweep.io import write_dataset
-    from ..units import parse_quantity
-    from ..map.analysis import backward_speed_range
-    from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
-    from ..map.run import MapSpec, cells_path, run_map
-
     outp = netcdf_out(out, "MAP.nc")
     if (hook_loads is None) == (param is None):
         raise InputError("--hook-loads/--param", hook_loads or param, "exactly one of --hook-loads START:STOP:COUNT "
@@ -68,14 +71,10 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     spec = MapSpec(case=case, speeds_hz=tuple(float(v) for v in sp), parameter=p.name,
                    values=tuple(float(v) for v in values), dwell_s=dwell_s, initial=initial, hook_load_n=hook,
                    stabilisers=n_stab, excite_mode=mode, run={"dt_s": dt_s})
-    import logging
-
     logging.getLogger("distributed").setLevel(logging.ERROR)    # the in-process scheduler's INFO lines
     cells = cells_path(outp)
     ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress)
     write_dataset(ds, outp)
-    import json
-
     prov = json.loads(ds.attrs["provenance_json"])
     n_safe = int(ds["safe"].values.sum())
     click.echo(f"wrote {outp}: {sp.size} speeds x {values.size} {p.name} = {ds.attrs['n_cells']} cells "

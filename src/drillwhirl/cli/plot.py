@@ -5,15 +5,15 @@ from pathlib import Path
 
 import click
 
+from ..netcdf import open_dataset
+from ..plots import plot_dataset
+
 
 @click.command("plot")
 @click.argument("file", metavar="FILE.nc")
 @click.option("--out", required=True, help="Folder for the figures (PNG).")
 def plot(file: str, out: str) -> None:
     """Draw the paper-style figures of a result file (sweep, beam or map)."""
-    from ..plots import plot_dataset
-    from ..sweep.io import open_dataset
-
     ds = open_dataset(file)
     paths = plot_dataset(ds, Path(out))
     for p in paths:

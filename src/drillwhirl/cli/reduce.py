@@ -13,7 +13,10 @@ import math
 import click
 import numpy as np
 
+from ..case import load_case
 from ..errors import InputError
+from ..model.modes import lateral_modes, modal_participation, torsional_modes, tune_to_mode
+from ..study import case_reduction
 from ..units import parse_quantity
 
 __all__ = ["reduce", "COMMANDS", "reduction_summary"]
@@ -34,10 +37,6 @@ def _list(a) -> list:
 def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers: int | None = None,
                       form: str | None = None, excite_mode: int | None = None) -> dict:
     """Everything ``reduce --json`` prints (SI units, frequencies in Hz)."""
-    from ..case import load_case
-    from ..model.modes import lateral_modes, modal_participation, torsional_modes, tune_to_mode
-    from ..reduce.case import case_reduction
-
     case = load_case(case_name)
     if case.kind != "string":
         raise InputError("CASE", case_name, "a drill-string case (with a [string] table), e.g. paper-drillstring")
@@ -73,7 +72,7 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
         "polar_inertia_kg_m2": _list(red.polar_inertia_kg_m2),
         "torsional_stiffness_n_m_per_rad": _list(red.torsional_stiffness_n_m_per_rad),
         "torsional_segments_n_m_per_rad": _list(red.torsional_segments_n_m_per_rad),
-        "torsional_hz": _list(tor.frequencies_hz),
+        "torsional_hz": _list(tor.frequency_hz),
         "radius_m": _list(chain.radius),
         "clearance_m": _list(chain.clearance),
         "axial_force_n": _list(red.axial_force_n),

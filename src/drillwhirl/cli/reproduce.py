@@ -3,6 +3,9 @@ from __future__ import annotations
 
 import click
 
+from ..errors import InputError
+from ..report.reproduce import reproduce as run
+
 
 @click.command("reproduce")
 @click.option("--out", default="results", show_default=True, help="Output folder.")
@@ -11,9 +14,6 @@ import click
 @click.option("--progress/--no-progress", default=True)
 def reproduce(out: str, quick: bool, workers, progress: bool) -> None:
     """Regenerate Table 2, Fig. 3-6, 8-11 and the operating map with a comparison report."""
-    from ..errors import InputError
-    from ..report.reproduce import reproduce as run
-
     if workers is not None and workers < 1:
         raise InputError("--workers", workers, "an integer >= 1")
     res = run(out, quick=quick, workers=workers, progress=progress, log=lambda s: click.echo(s, err=True))

@@ -14,6 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from ..errors import InputError
+from ..schema import Validated, option
 from . import kernels
 from .tableaus import METHOD_ORDER, ROSENBROCK_TABLEAUS
 
@@ -64,19 +65,20 @@ class Problem:
 
 
 @dataclass(frozen=True)
-class SolverOptions:
-    """How to integrate (independent of the model).
+class SolverOptions(Validated):
+    """How to integrate (independent of the model); the integrator part of ``[run]``.
 
     Attributes
     ----------
-    method : {'rodas5', 'rosw3', 'rk4', 'dopri5'}
-        ``rodas5``: adaptive Rosenbrock Rodas5P, order 5(4), L-stable, stiffly accurate
-        (default: the wall and friction stiffness are treated implicitly, so the step
-        follows accuracy, not the explicit stability limit).  ``rosw3``: Rosenbrock-W
-        ROS34PW2, order 3(2).  ``rk4``: classical fixed step, order 4.  ``dopri5``:
-        adaptive Dormand-Prince 5(4).
+    method : {'rk4', 'dopri5', 'rosw3', 'rodas5'}
+        ``rk4`` (default): classical fixed step, order 4.  ``dopri5``: adaptive
+        Dormand-Prince 5(4).  ``rosw3``: Rosenbrock-W ROS34PW2, order 3(2).  ``rodas5``:
+        adaptive Rosenbrock Rodas5P, order 5(4), L-stable, stiffly accurate (the wall and
+        friction stiffness are treated implicitly, so the step follows accuracy, not the
+        explicit stability limit).
     dt : float, optional
-        Step of ``rk4`` (s); initial step of the adaptive methods.
+        Step of ``rk4`` (s); initial step of the adaptive methods.  None (``"auto"`` in
+        case files): the automatic step of the model (for ``rk4``) or 1e-3 s.
     rtol : float
         Relative tolerance of the adaptive methods.
     atol : float
@@ -87,24 +89,18 @@ class SolverOptions:
         Step budget per call.
     """
 
-    method: str = "rodas5"
-    dt: float | None = None
-    rtol: float = 1e-6
-    atol: float = 1e-6
-    h_max: float | None = None
-    max_steps: int = 2_000_000_000
+    TABLE = "run"
 
-    def __post_init__(self):
-        if self.method not in METHODS:
-            raise InputError("run.method", self.method, f"one of {', '.join(METHODS)}")
-        if self.dt is not None and not (math.isfinite(self.dt) and self.dt > 0):
-            raise InputError("run.dt", self.dt, "a time step > 0 s")
-        if not (math.isfinite(self.rtol) and 0 < self.rtol < 1):
-            raise InputError("run.rtol", self.rtol, "a relative tolerance in (0, 1)")
-        if not (math.isfinite(self.atol) and self.atol > 0):
-            raise InputError("run.atol", self.atol, "an absolute tolerance > 0 (in state-scale units)")
-        if self.h_max is not None and not (math.isfinite(self.h_max) and self.h_max > 0):
-            raise InputError("run.h_max", self.h_max, "a maximum step > 0 s")
+    method: str = option("choice", doc="integrator", default="rk4", choices=METHODS)
+    dt: float | None = option("float", "s", "time step of rk4 (initial step of adaptive methods)", default=None,
+                              key="dt_s", lo=0, lo_open=True, auto=True)
+    rtol: float = option("float", "1", "relative tolerance (adaptive methods)", default=1e-6, lo=0, hi=1,
+                         lo_open=True, hi_open=True)
+    atol: float = option("float", "1", "absolute tolerance in units of the state scale", default=1e-6, lo=0,
+                         lo_open=True)
+    h_max: float | None = option("float", "s", "largest step of the adaptive methods (default: output interval)",
+                                 default=None, lo=0, lo_open=True, in_files=False)
+    max_steps: int = option("int", "1", "step budget per call", default=2_000_000_000, lo=1, in_files=False)
 
     @property
     def order(self) -> int:

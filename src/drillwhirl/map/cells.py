@@ -21,10 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from .._version import __version__
 from ..errors import DivergenceError
 from ..model.chain import DiscChain
-from ..sweep.runner import STEP_VARS, RunOptions
+from ..sweep.dataset import chain_parameters
+from ..sweep.options import RunOptions
+from ..sweep.programme import hold
+from ..sweep.runner import STEP_VARS, run_programme
 
 CELL_FORMAT = 1
 STATUS_OK, STATUS_DIVERGED = 0, 1
@@ -64,8 +67,6 @@ class CellTask:
 
 def cell_key(chain: DiscChain, speed_hz: float, dwell_s: float, options: RunOptions) -> str:
     """SHA-256 of everything that decides a cell's result."""
-    from ..sweep.dataset import chain_parameters
-
     blob = {"format": CELL_FORMAT, "version": __version__, "chain": chain_parameters(chain),
             "speed_hz": float(speed_hz), "dwell_s": float(dwell_s), "options": options.to_dict()}
     return hashlib.sha256(json.dumps(blob, sort_keys=True, default=str).encode()).hexdigest()
@@ -84,9 +85,6 @@ def run_cell(task: CellTask) -> dict:
     array over the discs, ``status`` (0 ok, 1 diverged: values NaN), ``message``
     (the divergence, else ''), ``solver_steps``, ``key`` and ``wall_s`` (provenance).
     """
-    from ..sweep.programme import hold
-    from ..sweep.runner import run_programme
-
     t0 = time.perf_counter()
     n = task.chain.n
     out: dict = {"key": task.key, "status": STATUS_OK, "message": ""}

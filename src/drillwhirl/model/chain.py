@@ -18,6 +18,10 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..contact.wall import ContactLaw
+from ..errors import InputError
+from ..schema import Validated, option
+
 
 def chain_stiffness(ground, coupling) -> np.ndarray:
     """Symmetric chain matrix: ``K_ii = g_i + c_{i-1} + c_i``, ``K_{i,i+1} = -c_i``.
@@ -41,92 +45,45 @@ def chain_stiffness(ground, coupling) -> np.ndarray:
     return k
 
 
-@dataclass(frozen=True)
-class ContactLaw:
-    """Penalty wall with smoothed Coulomb friction (paper Eq. 12-17, corrected).
+@dataclass(frozen=True, kw_only=True)
+class DiscChain(Validated):
+    """Parameters of an N-disc chain (arrays of length N, matrices N×N; SI units).
 
-    F_n = max(0, k_s (ρ - δ) + c_s ρ̇) for ρ > δ, else 0            [N]
-    F_t = -μ_d tanh(V_rel / V_0) F_n   along t̂ = (-sin α, cos α)      [N]
-    V_rel = (Ψ̇ + θ̇) R + (x ẏ - y ẋ)/ρ                                [m/s]
-
-    Attributes
-    ----------
-    stiffness : float
-        k_s [N/m].
-    damping : float
-        c_s [N s/m].
-    friction : float
-        μ_d [-]; default 0.3 (not given in the paper).
-    slip_velocity : float
-        V_0 [m/s], the tanh regularisation speed; default 1e-2 m/s (not given in the
-        paper; see docs/physics.md).
-    enabled : bool
-        False switches the wall off (the linear limit).
+    Every field is declared once (case-file key of the ``[discs]`` table in brackets);
+    the lateral and torsional stiffness matrices come from the ``[lateral_stiffness]``
+    and ``[torsional_stiffness]`` tables (:mod:`drillwhirl.case.tables`).
     """
 
-    stiffness: float = 1e5
-    damping: float = 0.1
-    friction: float = 0.3
-    slip_velocity: float = 1e-2
-    enabled: bool = True
+    TABLE = "discs"
 
-    def __post_init__(self):
-        from ..errors import InputError
-
-        for name, lo_open in (("stiffness", True), ("damping", False), ("friction", False), ("slip_velocity", True)):
-            v = getattr(self, name)
-            ok = isinstance(v, (int, float, np.floating, np.integer)) and np.isfinite(v) and (v > 0 if lo_open else v >= 0)
-            if not ok:
-                raise InputError(f"contact.{name}", v, f"a finite number {'>' if lo_open else '>='} 0")
-
-
-@dataclass(frozen=True)
-class DiscChain:
-    """Parameters of an N-disc chain (arrays of length N, matrices N×N; SI units)."""
-
-    mass: np.ndarray
-    eccentric_mass: np.ndarray
-    eccentricity: np.ndarray
-    phase: np.ndarray
-    polar_inertia: np.ndarray
-    lateral_damping: np.ndarray
-    torsional_damping: np.ndarray
-    radius: np.ndarray
-    clearance: np.ndarray
-    lateral_stiffness: np.ndarray
-    torsional_stiffness: np.ndarray
+    mass: np.ndarray = option("floats", "kg", "disc mass M_i", key="mass_kg", lo=0, lo_open=True)
+    eccentric_mass: np.ndarray = option("floats", "kg", "eccentric mass m_i", key="eccentric_mass_kg", lo=0)
+    eccentricity: np.ndarray = option("floats", "m", "radius e_i of the eccentric mass", key="eccentricity_m", lo=0)
+    phase: np.ndarray = option("floats", "rad", "angular position φ_i of the eccentric mass (default 0)",
+                               key="phase_rad", default=None)
+    polar_inertia: np.ndarray = option("floats", "kg m^2", "polar moment of inertia J_i", key="polar_inertia_kg_m2",
+                                       lo=0, lo_open=True)
+    lateral_damping: np.ndarray = option("floats", "N s/m", "lateral damping c_i", key="lateral_damping_n_s_per_m",
+                                         lo=0)
+    torsional_damping: np.ndarray = option("floats", "N m s/rad", "torsional damping c_t,i",
+                                           key="torsional_damping_n_m_s_per_rad", lo=0)
+    radius: np.ndarray = option("floats", "m", "disc radius R_i", key="radius_m", lo=0, lo_open=True)
+    clearance: np.ndarray = option("floats", "m", "radial clearance δ_i to the wall", key="clearance_m", lo=0,
+                                   lo_open=True)
+    lateral_stiffness: np.ndarray = option("matrix", "N/m", "lateral stiffness matrix K (same in x and y)")
+    torsional_stiffness: np.ndarray = option("matrix", "N m/rad", "torsional stiffness matrix K_t (on θ)")
     contact: ContactLaw = field(default_factory=ContactLaw)
-    names: tuple[str, ...] = ()
+    names: tuple[str, ...] = option("names", doc="disc names (default 'disc 1', 'disc 2', ...)", default=())
 
-    def __post_init__(self):
-        """Validate API input the way case files are validated (field-level errors)."""
-        from ..case.schema import check_stiffness_matrix
-        from ..errors import InputError
-
-        n = np.asarray(self.mass).size
+    def _count(self) -> int:
+        n = int(np.asarray(self.mass).size)
         if n < 1:
-            raise InputError("chain.mass", self.mass, "at least one disc mass > 0 kg")
-        rules = {  # field: (strictly positive, units)
-            "mass": (True, "kg"), "eccentric_mass": (False, "kg"), "eccentricity": (False, "m"),
-            "phase": (None, "rad"), "polar_inertia": (True, "kg m^2"), "lateral_damping": (False, "N s/m"),
-            "torsional_damping": (False, "N m s/rad"), "radius": (True, "m"), "clearance": (True, "m"),
-        }
-        for name, (pos, units) in rules.items():
-            a = np.array(getattr(self, name), dtype=float).reshape(-1)
-            if a.size != n:
-                raise InputError(f"chain.{name}", getattr(self, name), f"{n} values (one per disc), in {units}")
-            for i, v in enumerate(a):
-                bad = not np.isfinite(v) or (pos is True and v <= 0) or (pos is False and v < 0)
-                if bad:
-                    allowed = "finite" if pos is None else ("> 0" if pos else ">= 0")
-                    raise InputError(f"chain.{name}[{i}]", float(v), f"a {allowed} number in {units}")
-            object.__setattr__(self, name, a)
-        for name, units in (("lateral_stiffness", "N/m"), ("torsional_stiffness", "N m/rad")):
-            k = np.array(getattr(self, name), dtype=float)
-            if k.shape != (n, n):
-                raise InputError(f"chain.{name}", k.tolist(), f"a {n}×{n} matrix in {units}")
-            check_stiffness_matrix(k, f"chain.{name}", units)
-            object.__setattr__(self, name, k)
+            raise InputError(f"{self._where()}.mass_kg", self.mass, "a list of disc masses > 0 kg (one per disc, top first)")
+        return n
+
+    def _check(self, where: str) -> None:
+        if self.phase is None:
+            object.__setattr__(self, "phase", np.zeros(self.n))
 
     @property
     def n(self) -> int:

@@ -27,16 +27,16 @@ from .chain import DiscChain
 
 
 @dataclass(frozen=True)
-class Modes:
+class ChainModes:
     """Natural frequencies [Hz] (ascending) and shapes (columns, max |φ| = 1, largest
     entry positive) of one family of modes."""
 
-    frequencies_hz: np.ndarray
+    frequency_hz: np.ndarray
     shapes: np.ndarray
     mass_normalised: np.ndarray
 
 
-def _modes(K: np.ndarray, m: np.ndarray) -> Modes:
+def _modes(K: np.ndarray, m: np.ndarray) -> ChainModes:
     w2, v = scipy.linalg.eigh(K, np.diag(m))
     w2 = np.where(np.abs(w2) < 1e-12 * max(1.0, np.abs(w2).max()), 0.0, w2)
     f = np.sign(w2) * np.sqrt(np.abs(w2)) / (2 * math.pi)
@@ -46,15 +46,15 @@ def _modes(K: np.ndarray, m: np.ndarray) -> Modes:
         s = v[k, j]
         shapes[:, j] = v[:, j] / s
         v[:, j] = v[:, j] * np.sign(s)
-    return Modes(frequencies_hz=f, shapes=shapes, mass_normalised=v)
+    return ChainModes(frequency_hz=f, shapes=shapes, mass_normalised=v)
 
 
-def lateral_modes(chain: DiscChain) -> Modes:
+def lateral_modes(chain: DiscChain) -> ChainModes:
     """Lateral modes of the chain (contact off)."""
     return _modes(np.asarray(chain.lateral_stiffness, float), chain.lateral_mass)
 
 
-def torsional_modes(chain: DiscChain) -> Modes:
+def torsional_modes(chain: DiscChain) -> ChainModes:
     """Torsional modes of the chain (θ relative to the drive; drive held)."""
     return _modes(np.asarray(chain.torsional_stiffness, float), chain.torsional_inertia)
 

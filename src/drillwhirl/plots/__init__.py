@@ -8,6 +8,11 @@ import matplotlib
 matplotlib.use("Agg")
 
 from ..errors import InputError  # noqa: E402
+from .beam import plot_beam  # noqa: E402
+from .map import plot_map, plot_map_pair  # noqa: E402
+from .sweep import plot_sweep  # noqa: E402
+
+__all__ = ["plot_beam", "plot_dataset", "plot_map", "plot_map_pair", "plot_sweep"]
 
 
 def plot_dataset(ds, outdir: Path) -> list[Path]:
@@ -16,15 +21,9 @@ def plot_dataset(ds, outdir: Path) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     if kind == "sweep":
-        from .sweep import plot_sweep
-
         return plot_sweep(ds, outdir)
     if kind == "beam":
-        from .beam import plot_beam
-
         return plot_beam(ds, outdir)
     if kind == "map":
-        from .map import plot_map
-
         return plot_map(ds, outdir)
     raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam or map)")

@@ -20,6 +20,7 @@ import numpy as np
 from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
+from ..map.analysis import coexistence
 from ..regime.classify import CODES, DESCRIPTIONS
 
 REGIME_COLOURS = {
@@ -209,8 +210,6 @@ def plot_map_pair(a, b, outdir: Path, name: str = "map_hysteresis.png") -> Path:
     """Two maps of one grid from different starts (e.g. quiescent / backward-whirl): the
     most harmful regime of each, and the cells where the second whirls backward and the
     first does not (hysteresis: the two states coexist there)."""
-    from ..map.analysis import coexistence
-
     c = coexistence(a, b)
     p, yv, _, ylabel = _param_axis(a)
     xs = a["speed"].values

@@ -16,6 +16,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import LogNorm
 
+from .string import plot_fig11
+
 
 def _save(fig, path: Path) -> Path:
     fig.savefig(path, dpi=110, bbox_inches="tight")
@@ -145,7 +147,5 @@ def plot_sweep(ds, outdir: Path) -> list[Path]:
         paths.append(plot_waterfall_full(ds, outdir / "waterfall_full.png"))
     paths.append(plot_peaks(ds, outdir / "peaks.png"))
     if ds.attrs.get("case_kind") == "string":
-        from .string import plot_fig11
-
         paths.append(plot_fig11(ds, outdir / "fig11.png"))
     return paths

@@ -42,7 +42,7 @@ def modal_outputs(ds: xr.Dataset) -> xr.Dataset:
     n = chain.n
     return xr.Dataset(
         {
-            "lateral_mode_hz": (("mode",), np.asarray(modes.frequencies_hz, dtype=float),
+            "lateral_mode_hz": (("mode",), np.asarray(modes.frequency_hz, dtype=float),
                                 {"units": "Hz", "long_name": "lateral natural frequency of the chain (no contact)"}),
             "lateral_mode_shape": (("mode", "disc"), np.asarray(modes.shapes, dtype=float).T,
                                    {"units": "1", "long_name": "lateral mode shape (max |phi| = 1)"}),

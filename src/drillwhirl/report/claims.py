@@ -11,6 +11,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from ..map.analysis import backward_speed_range, coexistence, safe_intervals
+
 REPRODUCED, DIFFERING, NOT_CHECKABLE = "reproduced", "differing", "not checkable"
 
 
@@ -219,8 +221,6 @@ def string_claims(sweeps: dict, string_modes: dict) -> list[Claim]:
 
 def map_claims(string_map, rest, backward, f1_hz: float) -> list[Claim]:
     """The paper's conclusion as maps: speed and hook load steer the string out of backward whirl."""
-    from ..map.analysis import backward_speed_range, coexistence, safe_intervals
-
     out = []
     br = backward_speed_range(rest)
     lo = br.backward_lowest_speed_hz.values

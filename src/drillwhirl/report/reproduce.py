@@ -24,7 +24,15 @@ from pathlib import Path
 
 import numpy as np
 
-from ..sweep.parallel import SweepJob, run_jobs, run_sweep_job
+from ..beam import beam_dataset, min_hook_load
+from ..case import load_case, load_string
+from ..cluster import close_client, open_client
+from ..map import MapSpec, run_map
+from ..model.modes import lateral_modes, torsional_modes
+from ..netcdf import open_dataset, write_dataset
+from ..plots import plot_dataset
+from ..plots.map import plot_map_pair
+from ..study import SweepJob, case_chain, run_sweep_job
 from . import claims as C
 from .render import html_page, markdown
 
@@ -63,10 +71,6 @@ def _string_jobs(data: Path, quick: bool) -> list[SweepJob]:
 
 def _map_specs(quick: bool) -> dict:
     """The maps of the report: the driller's map of the string and the two-disc hysteresis."""
-    from ..beam import load_string, min_hook_load
-    from ..case import load_case
-    from ..map.run import MapSpec
-
     string = load_case("paper-drillstring")
     hmin = min_hook_load(load_string("paper-drillstring"))
     ns, nh = (6, 4) if quick else (16, 12)
@@ -87,12 +91,6 @@ def _map_specs(quick: bool) -> dict:
 def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int | None = None,
               progress: bool = True, log=print) -> dict:
     """Run every product into ``outdir``; returns {'report': path, 'claims': [...], 'wall_s': ...}."""
-    from ..beam import beam_dataset, load_string, min_hook_load, write_netcdf
-    from ..case import load_case
-    from ..model.modes import lateral_modes, torsional_modes
-    from ..plots import plot_dataset
-    from ..sweep.io import open_dataset, write_dataset
-
     t0 = time.perf_counter()
     out = Path(outdir)
     data = out / "data"
@@ -103,13 +101,11 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     # --- Table 2 ---------------------------------------------------------------------
     case = load_case("paper-two-disc")
     lat, tor = lateral_modes(case.chain), torsional_modes(case.chain)
-    modes = {"lateral_hz": lat.frequencies_hz.tolist(), "lateral_shapes": lat.shapes.T.tolist(),
-             "torsional_hz": tor.frequencies_hz.tolist(), "torsional_shapes": tor.shapes.T.tolist()}
+    modes = {"lateral_hz": lat.frequency_hz.tolist(), "lateral_shapes": lat.shapes.T.tolist(),
+             "torsional_hz": tor.frequency_hz.tolist(), "torsional_shapes": tor.shapes.T.tolist()}
     (data / "table2_modes.json").write_text(json.dumps(modes, indent=2))
 
     # --- sweeps and maps on one cluster ---------------------------------------------
-    from ..map.run import MapSpec, open_client, run_map
-
     jobs = _two_disc_jobs(data, quick) + _string_jobs(data, quick)
     nw = workers or 2
     log(f"running {len(jobs)} sweeps and the operating maps on {nw} worker processes ...")
@@ -127,9 +123,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
                 f"{map_wall[name]:.1f} s")
         summaries = client.gather(futures)
     finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        close_client(client, cluster)
     run_warnings = []
     for s_ in summaries:
         log(f"  {s_['label']}: {s_['steps']} speed steps in {s_['wall_s']:.1f} s")
@@ -145,7 +139,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     hmin = min_hook_load(string)
     hooks = np.unique(np.r_[np.linspace(hmin, 3.6e6, 12 if quick else 41), hmin, 3.5e6])
     bds = beam_dataset(string, hooks, 5, case="paper-drillstring")
-    write_netcdf(bds, data / "beam.nc")
+    write_dataset(bds, data / "beam.nc")
 
     # --- figures ---------------------------------------------------------------------
     figure_list: list[tuple[str, Path]] = []
@@ -165,8 +159,6 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     bds_r = open_dataset(data / "beam.nc")
     for p in plot_dataset(bds_r, figs / "beam"):
         figure_list.append((f"Drill string (Fig. 8–10): {p.stem.replace('_', ' ')}", p))
-    from ..plots.map import plot_map_pair
-
     maps_r = {k: open_dataset(data / f"{k}.nc") for k in maps}
     for p in plot_dataset(maps_r["map_string"], figs / "map_string"):
         figure_list.append((f"Driller's operating map (speed × hook load): {p.stem.replace('_', ' ')}", p))
@@ -180,13 +172,10 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     claims = C.two_disc_claims(modes, s1, s2, s2low) + C.beam_claims(bds_r)
     string_sweeps = {k: v for k, v in sweeps.items() if k.startswith("string_")}
     if string_sweeps:
-        from ..model.modes import lateral_modes as _lm
-        from ..sweep.study import case_chain
-
         sc = load_case("paper-drillstring")
         chain_s, _ = case_chain(sc)
-        sm = _lm(chain_s)
-        smodes = {"lateral_hz": sm.frequencies_hz.tolist(), "lateral_shapes": sm.shapes.T.tolist(),
+        sm = lateral_modes(chain_s)
+        smodes = {"lateral_hz": sm.frequency_hz.tolist(), "lateral_shapes": sm.shapes.T.tolist(),
                   "hook_load_n": sc.hook_load_n}
         (data / "string_modes.json").write_text(json.dumps(smodes, indent=2))
         claims += C.string_claims(string_sweeps, smodes)

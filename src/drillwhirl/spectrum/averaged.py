@@ -17,19 +17,19 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from ..errors import InputError
+from ..schema import Validated, option
 
 
 @dataclass(frozen=True)
-class SpectrumOptions:
-    """How a step's spectrum is estimated.
+class SpectrumOptions(Validated):
+    """How a step's spectrum is estimated; the spectrum part of ``[run]``.
 
     Attributes
     ----------
     settle_fraction : float
         Fraction of each dwell discarded as transient before analysis (0 ≤ s < 1).
     n_segments : int
-        Number of averaged segments (≥ 1).
+        Number of averaged segments (≥ 1) (``segments`` in case files).
     overlap : float
         Overlap of consecutive segments (0 ≤ overlap < 1).
     pad : int
@@ -38,23 +38,15 @@ class SpectrumOptions:
         Highest |f| kept in the stored spectra (default: Nyquist).
     """
 
-    settle_fraction: float = 0.5
-    n_segments: int = 4
-    overlap: float = 0.5
-    pad: int = 2
-    max_hz: float | None = None
+    TABLE = "run"
 
-    def __post_init__(self):
-        if not (0.0 <= self.settle_fraction < 1.0):
-            raise InputError("spectrum.settle_fraction", self.settle_fraction, "a fraction in [0, 1)")
-        if not (isinstance(self.n_segments, int) and self.n_segments >= 1):
-            raise InputError("spectrum.n_segments", self.n_segments, "an integer >= 1")
-        if not (0.0 <= self.overlap < 1.0):
-            raise InputError("spectrum.overlap", self.overlap, "a fraction in [0, 1)")
-        if not (isinstance(self.pad, int) and self.pad >= 1):
-            raise InputError("spectrum.pad", self.pad, "an integer >= 1")
-        if self.max_hz is not None and not (self.max_hz > 0):
-            raise InputError("spectrum.max_hz", self.max_hz, "> 0 Hz")
+    settle_fraction: float = option("float", "1", "part of each dwell discarded before analysis", default=0.5,
+                                    lo=0, hi=1, hi_open=True)
+    n_segments: int = option("int", "1", "averaged spectrum segments", default=4, key="segments", lo=1)
+    overlap: float = option("float", "1", "segment overlap", default=0.5, lo=0, hi=1, hi_open=True)
+    pad: int = option("int", "1", "zero-padding factor of each segment", default=2, lo=1, in_files=False)
+    max_hz: float | None = option("float", "Hz", "highest |f| kept in the stored spectra (default: Nyquist)",
+                                  default=None, lo=0, lo_open=True, in_files=False)
 
     def segment_length(self, n_samples: int) -> int:
         """Samples per segment so that ``n_segments`` overlapping segments fill the window."""

@@ -27,8 +27,9 @@ from dataclasses import asdict
 import numpy as np
 import xarray as xr
 
-from .. import __version__
+from .._version import __version__
 from ..model.chain import DiscChain
+from ..regime.classify import add_regimes
 
 
 def chain_parameters(chain: DiscChain) -> dict:
@@ -120,11 +121,7 @@ def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str
         "solver_method": options.solver.method,
         "solver_order": options.solver.order,
         "samples_per_s": options.samples_per_s,
-        "contact_stiffness_n_per_m": chain.contact.stiffness,
-        "contact_damping_n_s_per_m": chain.contact.damping,
-        "friction_coefficient": chain.contact.friction,
-        "friction_velocity_m_per_s": chain.contact.slip_velocity,
-        "contact_enabled": int(chain.contact.enabled),
+        **chain.contact.dataset_attrs(),
         "spectrum_resolution_hz": options.spectrum.resolution_hz(steps[0].dwell_s),
         "provenance_json": json.dumps({"wall_time_s": wall, "step_wall_s": [float(w) for w in state.step_wall]}),
     })
@@ -132,7 +129,5 @@ def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str
         ds.attrs["solver_" + k] = v
     if case_attrs:
         ds.attrs.update(case_attrs)
-    from ..regime.classify import add_regimes  # regime(step, disc) and bending indicators
-
-    ds = add_regimes(ds)
+    ds = add_regimes(ds)        # regime(step, disc) and bending indicators
     return ds

@@ -13,12 +13,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..schema import Validated, option
 
 DIRECTIONS = ("up", "down", "up-down")
+STEP_DIRECTIONS = ("up", "down", "hold")
 
 
 @dataclass(frozen=True)
-class SpeedStep:
+class SpeedStep(Validated):
     """One dwell of the programme.
 
     Attributes
@@ -34,10 +36,11 @@ class SpeedStep:
         the dwell (Ψ̈ constant); else it is constant.
     """
 
-    speed_hz: float
-    dwell_s: float
-    direction: str = "hold"
-    ramp_to_hz: float | None = None
+    speed_hz: float = option("float", "Hz", "drive speed at the start of the dwell", lo=0, lo_open=True)
+    dwell_s: float = option("float", "s", "duration of the dwell", lo=0, lo_open=True)
+    direction: str = option("choice", doc="label of the step", default="hold", choices=STEP_DIRECTIONS)
+    ramp_to_hz: float | None = option("float", "Hz", "speed at the end of a ramp (None: constant)", default=None,
+                                      lo=0, lo_open=True)
 
     @property
     def end_speed_hz(self) -> float:
@@ -48,36 +51,49 @@ class SpeedStep:
         return 0.0 if self.ramp_to_hz is None else (self.ramp_to_hz - self.speed_hz) / self.dwell_s
 
 
+@dataclass(frozen=True)
+class SweepSpec(Validated):
+    """The stepped programme of a case (``[sweep]``) [Hz, s]."""
+
+    TABLE = "sweep"
+
+    start_hz: float = option("float", "Hz", "first drive speed", default=0.096, lo=0, lo_open=True)
+    stop_hz: float = option("float", "Hz", "last drive speed", default=0.4, lo=0, lo_open=True)
+    step_hz: float = option("float", "Hz", "speed increment", default=0.0016, lo=0, lo_open=True)
+    dwell_s: float = option("float", "s", "time at each speed", default=500.0, lo=0, lo_open=True)
+    direction: str = option("choice", doc="run-up, run-down or both (state carried over)", default="up-down",
+                            choices=DIRECTIONS)
+
+    def _check(self, where: str) -> None:
+        if self.start_hz > self.stop_hz:
+            raise InputError(f"{where}.start_hz", self.start_hz, f"<= {where}.stop_hz ({self.stop_hz:g} Hz): a "
+                             "run-up's start must not exceed its stop")
+
+    def steps(self) -> tuple["SpeedStep", ...]:
+        """The speed steps: start, start+step, ... <= stop (each held ``dwell_s``);
+        ``up-down`` runs up then back down through the same speeds.  The speeds are
+        ``start + k*step`` computed without accumulation, the last one not above ``stop``
+        (+1e-9 relative)."""
+        n = int(math.floor((self.stop_hz - self.start_hz) / self.step_hz * (1 + 1e-9) + 1e-9)) + 1
+        speeds = self.start_hz + self.step_hz * np.arange(n)
+        up = tuple(SpeedStep(float(s), self.dwell_s, "up") for s in speeds)
+        down = tuple(SpeedStep(float(s), self.dwell_s, "down") for s in speeds[::-1])
+        if self.direction == "up":
+            return up
+        if self.direction == "down":
+            return down
+        return up + down
+
+
+def stepped(start_hz: float, stop_hz: float, step_hz: float, dwell_s: float, direction: str = "up") -> tuple[SpeedStep, ...]:
+    """Stepped run-up / run-down (see :meth:`SweepSpec.steps`)."""
+    return SweepSpec(start_hz, stop_hz, step_hz, dwell_s, direction).steps()
+
+
 def _check_positive(field: str, value: float, units: str) -> float:
     if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
         raise InputError(field, value, f"a finite number > 0 {units}")
     return float(value)
-
-
-def stepped(start_hz: float, stop_hz: float, step_hz: float, dwell_s: float, direction: str = "up") -> tuple[SpeedStep, ...]:
-    """Stepped run-up / run-down: start, start+step, ... ≤ stop (each held ``dwell_s``).
-
-    ``direction='up-down'`` runs up then back down through the same speeds (the state is
-    carried from the run-up into the run-down).  The speeds are ``start + k*step``
-    computed without accumulation, the last one not above ``stop`` (+1e-9 relative).
-    """
-    _check_positive("sweep.start_hz", start_hz, "Hz")
-    _check_positive("sweep.stop_hz", stop_hz, "Hz")
-    _check_positive("sweep.step_hz", step_hz, "Hz")
-    _check_positive("sweep.dwell_s", dwell_s, "s")
-    if direction not in DIRECTIONS:
-        raise InputError("sweep.direction", direction, f"one of {', '.join(DIRECTIONS)}")
-    if start_hz > stop_hz:
-        raise InputError("sweep.start_hz", start_hz, f"the run-up start must not exceed its stop ({stop_hz} Hz)")
-    n = int(math.floor((stop_hz - start_hz) / step_hz * (1 + 1e-9) + 1e-9)) + 1
-    speeds = start_hz + step_hz * np.arange(n)
-    up = tuple(SpeedStep(float(s), float(dwell_s), "up") for s in speeds)
-    down = tuple(SpeedStep(float(s), float(dwell_s), "down") for s in speeds[::-1])
-    if direction == "up":
-        return up
-    if direction == "down":
-        return down
-    return up + down
 
 
 def ramp(start_hz: float, stop_hz: float, duration_s: float, segment_s: float = 500.0) -> tuple[SpeedStep, ...]:
@@ -95,6 +111,4 @@ def ramp(start_hz: float, stop_hz: float, duration_s: float, segment_s: float = 
 
 def hold(speed_hz: float, dwell_s: float) -> tuple[SpeedStep, ...]:
     """A single constant-speed dwell."""
-    _check_positive("speed_hz", speed_hz, "Hz")
-    _check_positive("dwell_s", dwell_s, "s")
-    return (SpeedStep(float(speed_hz), float(dwell_s), "hold"),)
+    return (SpeedStep(speed_hz, dwell_s, "hold"),)

@@ -19,65 +19,22 @@ import json
 import math
 import os
 import time as _time
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, replace
 
 import numpy as np
 
 from ..errors import DivergenceError, InputError
-from ..integrate.solve import STATUS_TEXT, SolverOptions, solve
+from ..integrate.solve import STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
 from ..model.observe import observe
-from ..spectrum.averaged import SpectrumOptions, averaged_spectra, frequency_grids, peak_frequency
+from ..model.stability import auto_time_step
+from ..spectrum.averaged import averaged_spectra, frequency_grids, peak_frequency
+from .options import RunOptions
 from .programme import SpeedStep
 
 TWO_PI = 2.0 * math.pi
-
-
-@dataclass(frozen=True)
-class RunOptions:
-    """Run options, separate from the model.
-
-    Attributes
-    ----------
-    solver : SolverOptions
-        Integrator, tolerances, step.
-    samples_per_s : float
-        Output rate of the integrator [Hz]; every analysis (spectra, contact fraction)
-        uses these samples.  Must exceed twice the highest whirl frequency of interest.
-    save_samples_per_s : float
-        Rate of the time series kept in the result [Hz] (a decimation of the above).
-    spectrum : SpectrumOptions
-        Settling fraction, segments, padding.
-    initial : str
-        'quiescent' or 'backward-whirl' start (see :mod:`drillwhirl.model.initial`).
-    initial_offset : float
-        Radial offset of a quiescent start [m].
-    max_radius_factor : float, optional
-        A disc farther than this many clearances from the axis stops the run as diverged
-        (default 10 with contact, 1e4 without).
-    """
-
-    solver: SolverOptions = field(default_factory=SolverOptions)
-    samples_per_s: float = 20.0
-    save_samples_per_s: float = 2.0
-    spectrum: SpectrumOptions = field(default_factory=SpectrumOptions)
-    initial: str = "quiescent"
-    initial_offset: float = 0.0
-    max_radius_factor: float | None = None
-
-    def __post_init__(self):
-        for name in ("samples_per_s", "save_samples_per_s"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-                raise InputError(f"run.{name}", v, "a sampling rate > 0 Hz")
-        if self.save_samples_per_s > self.samples_per_s:
-            raise InputError("run.save_samples_per_s", self.save_samples_per_s,
-                             f"<= run.samples_per_s ({self.samples_per_s} Hz)")
-
-    def to_dict(self) -> dict:
-        return asdict(self)
 
 
 # per-step scalar quantities (name -> (units, long_name)); each has dims (step, disc)
@@ -232,6 +189,9 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
     if not steps:
         raise InputError("sweep", "[]", "at least one speed step")
     n = chain.n
+    if options.solver.method == "rk4" and options.solver.dt is None:   # 'auto': the model's safe step
+        f_top = max(max(s.speed_hz, s.end_speed_hz) for s in steps)
+        options = replace(options, solver=replace(options.solver, dt=auto_time_step(chain, f_top)))
     f_scale = max(max(abs(s.speed_hz), abs(s.end_speed_hz)) for s in steps)
     f_scale *= max(1.0, float(np.max(np.asarray(chain.radius) / np.asarray(chain.clearance))))
     prob = dyn.make_problem(chain, frequency_hz=f_scale, max_radius_factor=options.max_radius_factor)

@@ -1,0 +1,50 @@
+"""Sweeps as jobs for worker processes: a case, overrides and an output file per job."""
+from __future__ import annotations
+
+import time
+import warnings
+from dataclasses import dataclass, field
+
+from ..case.case import case_from_table, load_case
+from ..errors import DrillwhirlWarning
+from ..netcdf import write_dataset
+from .sweep import run_case_sweep, sweep_spec
+
+__all__ = ["SweepJob", "run_sweep_job"]
+
+
+@dataclass(frozen=True)
+class SweepJob:
+    """One sweep to run: case, overrides and the output file.  ``patch`` replaces keys of
+    the case's TOML tables before validation (e.g. ``{"contact": {"stiffness_n_per_m": 1e9}}``)."""
+
+    case: str
+    out: str
+    excite_mode: int | None = None
+    spec: dict = field(default_factory=dict)
+    run: dict = field(default_factory=dict)
+    hook_load_n: float | None = None
+    label: str = ""
+    patch: dict = field(default_factory=dict)
+
+
+def run_sweep_job(job: SweepJob) -> dict:
+    """Run one job in the current process; returns a summary (wall time, steps, file, and
+    the :class:`~drillwhirl.errors.DrillwhirlWarning` messages it raised)."""
+    t0 = time.perf_counter()
+    c = load_case(job.case)
+    if job.patch:
+        table = {k: (dict(v) if isinstance(v, dict) else v) for k, v in c.table.items()}
+        for section, values in job.patch.items():
+            table.setdefault(section, {}).update(values)
+        c = case_from_table(table, c.source + " (patched: " + ", ".join(
+            f"{s_}.{k}" for s_, v in job.patch.items() for k in v) + ")")
+    spec = sweep_spec(c, **job.spec)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", DrillwhirlWarning)
+        ds = run_case_sweep(c, excite_mode=job.excite_mode, spec=spec, run_over=job.run,
+                            hook_load_n=job.hook_load_n)
+    write_dataset(ds, job.out)
+    return {"label": job.label or job.out, "out": job.out, "wall_s": time.perf_counter() - t0,
+            "steps": int(ds.sizes["step"]), "integrator_steps": int(ds.attrs.get("solver_accepted_steps", 0)),
+            "warnings": sorted({str(w.message) for w in caught if issubclass(w.category, DrillwhirlWarning)})}
