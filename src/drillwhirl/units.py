@@ -19,6 +19,7 @@ pint is imported on the first string with a unit; plain numbers never touch it.
 from __future__ import annotations
 
 import functools
+import logging
 import math
 
 from .errors import InputError
@@ -55,9 +56,7 @@ _EXAMPLES = {
 @functools.lru_cache(maxsize=1)
 def registry():
     """The unit registry: pint's defaults plus :data:`OILFIELD_DEFINITIONS` (built once)."""
-    import logging
-
-    import pint
+    import pint  # imported on the first unit string: plain numbers never pay for pint
 
     log = logging.getLogger("pint")
     level = log.level
@@ -103,7 +102,7 @@ def to_si(value: str | float, units: str, field: str) -> float:
 
 
 def _convert(text: str, units: str, field: str, raw) -> float:
-    import pint
+    import pint  # see registry()
 
     ureg = registry()
     try:

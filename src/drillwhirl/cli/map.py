@@ -14,7 +14,9 @@ from ..map.analysis import backward_speed_range
 from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
 from ..map.run import cells_path, run_map
 from ..map.spec import MapSpec
-from ..model.initial import KINDS
+from ..map.spec import INITIAL_DEFAULT
+from ..schema import choices
+from ..sweep.options import RunOptions
 from ..netcdf import write_dataset
 from ..units import parse_quantity
 from .options import int_option, netcdf_out
@@ -24,10 +26,11 @@ from .options import int_option, netcdf_out
 @click.argument("case_name", metavar="CASE")
 @click.option("--speeds", required=True, help="Rotary speeds START:STOP:COUNT (Hz or rpm, e.g. 0.05:0.3:26, 1rpm:3rpm:5).")
 @click.option("--hook-loads", default=None, help="Hook loads START:STOP:COUNT of a string case (N, kN, MN, e.g. 2MN:3.5MN:20).")
-@click.option("--param", default=None, help="NAME=START:STOP:COUNT, NAME one of: unbalance, friction, contact_stiffness, "
-                                            "contact_damping, slip_velocity, clearance, lateral_damping, torsional_damping.")
+@click.option("--param", default=None, help="NAME=START:STOP:COUNT (SI, or with units), NAME one of: "
+                                            + ", ".join(k for k in PARAMETERS if k != "hook_load") + ".")
 @click.option("--dwell", default=None, help="Simulated time per cell (s); default max(1000 s, 20/lowest speed).")
-@click.option("--initial", default="quiescent", help="Start of every cell: quiescent (default) or backward-whirl.")
+@click.option("--initial", default=INITIAL_DEFAULT, show_default=True,
+              help="Start of every cell: " + " or ".join(choices(RunOptions, "initial")) + ".")
 @click.option("--workers", default=None, help="Worker processes of the local Dask cluster (default: one per core).")
 @click.option("--scheduler", default=None, help="Address of a running Dask scheduler (e.g. tcp://host:8786).")
 @click.option("--serial", is_flag=True, help="Run the cells one after another in this process (no Dask).")
@@ -53,8 +56,8 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
         p, values = parse_param_option(param, "--param")
         if p.name == "hook_load":
             raise InputError("--param", param, "use --hook-loads for hook loads")
-    if initial not in KINDS:
-        raise InputError("--initial", initial, f"one of {', '.join(KINDS)}")
+    if initial not in choices(RunOptions, "initial"):
+        raise InputError("--initial", initial, f"one of {', '.join(choices(RunOptions, 'initial'))}")
     n_workers = int_option(workers, "--workers")
     if serial and (n_workers is not None or scheduler):
         raise InputError("--serial", True, "not together with --workers or --scheduler")

@@ -8,6 +8,8 @@ import uuid
 from dataclasses import replace
 from typing import Callable
 
+from tqdm import tqdm
+
 from ..cluster import close_client, open_client
 from .cells import CellStore, CellTask, run_cell
 
@@ -46,8 +48,6 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
     reused = len(tasks) - len(todo)
     bar = None
     if progress:
-        from tqdm import tqdm
-
         bar = tqdm(total=len(tasks), initial=reused, unit="cell", desc="map", dynamic_ncols=True)
     t0 = time.perf_counter()
     info = {"computed": len(unique), "reused": reused, "workers": 1, "scheduler": ""}

@@ -21,14 +21,16 @@ torsional_damping     1        scale factor on every torsional damping c_t,i
 """
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
 
+from ..case.case import HOOK_LOAD
+from ..contact.wall import ContactLaw
 from ..errors import InputError
 from ..model.chain import DiscChain
+from ..schema import Option, did_you_mean, get_option
 from ..units import parse_quantity, parse_range
 
 
@@ -56,62 +58,52 @@ class MapParameter:
     ----------
     name : str
         Name on the command line (``--param NAME=...``) and of the map dimension.
-    units : str
-        SI units of the values.
-    long_name : str
-        Description (the ``long_name`` of the map coordinate).
-    lo : float
-        Smallest allowed value (``lo_open``: excluded).
-    hi : float, optional
-        Largest allowed value.
+    option : Option
+        Its declaration: SI unit, allowed range and meaning (the ``long_name`` of the map
+        coordinate) -- the option of the model it changes (e.g. ``ContactLaw.friction``)
+        or, for scale factors and the hook load, one declared here.
     apply : callable, optional
         ``apply(chain, value) -> chain``; None for ``hook_load`` (handled by the reduction).
-    quantity : str, optional
-        Unit kind of :func:`drillwhirl.units.parse_quantity` ('force'); None: a plain number.
     string_only : bool
         Only meaningful for drill-string cases.
     """
 
     name: str
-    units: str
-    long_name: str
-    lo: float
-    lo_open: bool = False
-    hi: float | None = None
+    option: Option
     apply: Callable[[DiscChain, float], DiscChain] | None = None
-    quantity: str | None = None
     string_only: bool = False
 
-    def allowed(self) -> str:
-        u = "" if self.units == "1" else f" {self.units}"
-        rng = f"{'>' if self.lo_open else '>='} {self.lo:g}{u}"
-        if self.hi is not None:
-            rng += f" and <= {self.hi:g}{u}"
-        return rng
+    @property
+    def units(self) -> str:
+        return self.option.units
+
+    @property
+    def long_name(self) -> str:
+        return self.option.doc
 
     def check(self, value: float, field: str) -> float:
-        ok = math.isfinite(value) and (value > self.lo if self.lo_open else value >= self.lo)
-        if ok and self.hi is not None:
-            ok = value <= self.hi
-        if not ok:
-            raise InputError(field, value, f"a {self.name} {self.allowed()}")
+        if not self.option.in_range(value):
+            raise InputError(field, value, f"a {self.name} {self.option.range_text() or 'finite'}")
         return float(value)
 
 
+def _factor(doc: str) -> Option:
+    return Option("float", "1", doc, lo=0.0)
+
+
 PARAMETERS: dict[str, MapParameter] = {p.name: p for p in (
-    MapParameter("hook_load", "N", "hook load", lo=-math.inf, quantity="force", string_only=True),
-    MapParameter("unbalance", "1", "eccentric mass scale factor (m_i / m_i of the case)", lo=0.0,
+    MapParameter("hook_load", replace(HOOK_LOAD, doc="hook load"), string_only=True),
+    MapParameter("unbalance", _factor("eccentric mass scale factor (m_i / m_i of the case)"),
                  apply=_scale("eccentric_mass")),
-    MapParameter("friction", "1", "wall friction coefficient mu_d", lo=0.0, hi=5.0, apply=_contact("friction")),
-    MapParameter("contact_stiffness", "N/m", "wall penalty stiffness k_s", lo=0.0, lo_open=True,
-                 apply=_contact("stiffness")),
-    MapParameter("contact_damping", "N s/m", "wall dashpot c_s", lo=0.0, apply=_contact("damping")),
-    MapParameter("slip_velocity", "m/s", "friction regularisation speed V_0", lo=0.0, lo_open=True,
-                 apply=_contact("slip_velocity")),
-    MapParameter("clearance", "m", "radial clearance delta of every disc", lo=0.0, lo_open=True, apply=_clearance),
-    MapParameter("lateral_damping", "1", "lateral damping scale factor (c_i / c_i of the case)", lo=0.0,
+    MapParameter("friction", get_option(ContactLaw, "friction"), apply=_contact("friction")),
+    MapParameter("contact_stiffness", get_option(ContactLaw, "stiffness"), apply=_contact("stiffness")),
+    MapParameter("contact_damping", get_option(ContactLaw, "damping"), apply=_contact("damping")),
+    MapParameter("slip_velocity", get_option(ContactLaw, "slip_velocity"), apply=_contact("slip_velocity")),
+    MapParameter("clearance", replace(get_option(DiscChain, "clearance"), doc="radial clearance delta of every disc"),
+                 apply=_clearance),
+    MapParameter("lateral_damping", _factor("lateral damping scale factor (c_i / c_i of the case)"),
                  apply=_scale("lateral_damping")),
-    MapParameter("torsional_damping", "1", "torsional damping scale factor (c_t,i / c_t,i of the case)", lo=0.0,
+    MapParameter("torsional_damping", _factor("torsional damping scale factor (c_t,i / c_t,i of the case)"),
                  apply=_scale("torsional_damping")),
 )}
 
@@ -120,11 +112,7 @@ def get_parameter(name: str, field: str = "--param") -> MapParameter:
     """The registered parameter ``name`` (InputError with the list otherwise)."""
     p = PARAMETERS.get(name)
     if p is None:
-        import difflib
-
-        close = difflib.get_close_matches(name, list(PARAMETERS), n=1)
-        hint = f"did you mean {close[0]!r}? " if close else ""
-        raise InputError(field, name, f"{hint}one of {', '.join(PARAMETERS)}")
+        raise InputError(field, name, f"{did_you_mean(name, PARAMETERS)}one of {', '.join(PARAMETERS)}")
     return p
 
 
@@ -134,27 +122,9 @@ def grid(start: float, stop: float, count: int) -> np.ndarray:
 
 
 def parse_values(param: MapParameter, text: str, field: str) -> np.ndarray:
-    """Values of ``START:STOP:COUNT`` for ``param`` (units per the parameter), checked."""
-    if param.quantity is not None:
-        start, stop, count = parse_range(text, param.quantity, field)
-    else:
-        parts = str(text).split(":")
-        if len(parts) != 3:
-            raise InputError(field, text, f"START:STOP:COUNT for {param.name} ({param.units}), e.g. 0.5:2:4")
-        try:
-            start, stop = float(parts[0]), float(parts[1])
-        except ValueError:
-            raise InputError(field, text, f"START and STOP must be numbers in {param.units}") from None
-        try:
-            count = int(parts[2])
-        except ValueError:
-            raise InputError(field, text, "COUNT must be an integer >= 1") from None
-        if count < 1:
-            raise InputError(field, text, "COUNT must be an integer >= 1")
-        if not (math.isfinite(start) and math.isfinite(stop)):
-            raise InputError(field, text, "finite START and STOP")
-        if count > 1 and not stop > start:
-            raise InputError(field, text, "STOP must be greater than START")
+    """Values of ``START:STOP:COUNT`` for ``param`` (plain numbers in its SI unit, or with a
+    unit of the same dimension), checked against its range."""
+    start, stop, count = parse_range(text, param.units, field)
     values = grid(start, stop, count)
     for v in values:
         param.check(float(v), field)

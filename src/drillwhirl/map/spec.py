@@ -19,13 +19,17 @@ from ..model.chain import DiscChain
 from ..model.initial import KINDS as INITIAL_KINDS
 from ..model.stability import auto_time_step, check_time_step
 from ..regime.classify import RegimeThresholds
+from ..schema import get_option
 from ..spectrum.averaged import SpectrumOptions
 from ..study.sweep import case_chain
 from ..sweep.options import RunOptions
 from .cells import CellTask, make_task
 from .params import MapParameter, get_parameter
 
-__all__ = ["MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
+#: The start of every cell unless the map says otherwise: the ``[run] initial`` default.
+INITIAL_DEFAULT = get_option(RunOptions, "initial").default
+
+__all__ = ["INITIAL_DEFAULT", "MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
 
 MIN_DWELL_S = 1000.0
 RESOLVED_LINES = 4.0          # synchronous line ≥ this many resolutions away from 0 Hz
@@ -79,7 +83,7 @@ class MapSpec:
     parameter: str
     values: tuple
     dwell_s: float | None = None
-    initial: str = "quiescent"
+    initial: str = INITIAL_DEFAULT
     initial_offset_fraction: float = 0.01
     hook_load_n: float | None = None
     stabilisers: int | None = None

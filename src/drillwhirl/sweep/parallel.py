@@ -9,6 +9,8 @@ from __future__ import annotations
 
 from typing import Callable
 
+from tqdm import tqdm
+
 from ..cluster import close_client, open_client
 
 __all__ = ["run_jobs"]
@@ -26,8 +28,6 @@ def run_jobs(fn: Callable, jobs: list, workers: int | None = None, scheduler: st
         futs = [client.submit(fn, j, pure=False, key=f"job-{i}") for i, j in enumerate(jobs)]
         bar = None
         if progress:
-            from tqdm import tqdm
-
             bar = tqdm(total=len(futs), unit="sweep", leave=False)
         for _ in as_completed(futs):
             if bar is not None:
