@@ -10,15 +10,18 @@ import click
 import numpy as np
 
 from ..case import load_case, preset_names, read_case_text
+from ..case.case import EXCITE_MODE, HOOK_LOAD
 from ..errors import DivergenceError, InputError
 from ..integrate.solve import SolverOptions
 from ..model.modes import lateral_modes, modal_participation, torsional_modes
 from ..netcdf import write_dataset
-from ..schema import choices
+from ..reduce.settings import StabiliserSettings
+from ..schema import get_option
 from ..study import case_chain, run_case_sweep, sweep_spec
+from ..sweep.options import RunOptions
 from ..sweep.programme import SweepSpec
 from ..units import parse_quantity
-from .options import netcdf_out
+from .options import case_option, netcdf_out
 
 
 def _speed(value, name):
@@ -53,8 +56,8 @@ def case_show(name: str) -> None:
 
 @click.command("modes")
 @click.argument("case_name", metavar="CASE")
-@click.option("--excite-mode", type=int, default=None, help="Tune the unbalance to this lateral mode first.")
-@click.option("--hook-load", default=None, help="Hook load of a string case (N, kN, MN).")
+@case_option("--excite-mode", EXCITE_MODE, type=int, help="Tune the unbalance to this lateral mode first.")
+@case_option("--hook-load", HOOK_LOAD, help="Hook load of a string case (N, kN, MN).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
     """Natural frequencies and mode shapes of the linearised chain without contact (Table 2)."""
@@ -89,19 +92,20 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
 
 @click.command("sweep")
 @click.argument("case_name", metavar="CASE")
-@click.option("--excite-mode", type=int, default=None, help="Tune the unbalance to excite this lateral mode alone.")
-@click.option("--start", default=None, help="First speed (Hz, or e.g. 6rpm).")
-@click.option("--stop", default=None, help="Last speed (Hz or rpm).")
-@click.option("--step", default=None, help="Speed increment (Hz or rpm).")
-@click.option("--dwell", default=None, help="Time at each speed (s).")
-@click.option("--direction", type=click.Choice(choices(SweepSpec, "direction")), default=None)
-@click.option("--dt", default=None, help="Time step (s) of rk4; 'auto' (default) picks a safe one.")
-@click.option("--method", type=click.Choice(choices(SolverOptions, "method")), default=None)
-@click.option("--rtol", type=float, default=None, help="Relative tolerance of the adaptive methods.")
-@click.option("--samples-per-s", type=float, default=None, help="Integrator output rate (Hz).")
-@click.option("--save-samples-per-s", type=float, default=None, help="Rate of the saved time series (Hz).")
-@click.option("--hook-load", default=None, help="Hook load of a string case (N, kN, MN).")
-@click.option("--stabilisers", type=int, default=None, help="Number of stabilisers of a string case.")
+@case_option("--excite-mode", EXCITE_MODE, type=int, help="Tune the unbalance to excite this lateral mode alone.")
+@case_option("--start", get_option(SweepSpec, "start_hz"), help="First speed (Hz, or e.g. 6rpm).")
+@case_option("--stop", get_option(SweepSpec, "stop_hz"), help="Last speed (Hz or rpm).")
+@case_option("--step", get_option(SweepSpec, "step_hz"), help="Speed increment (Hz or rpm).")
+@case_option("--dwell", get_option(SweepSpec, "dwell_s"), help="Time at each speed (s).")
+@case_option("--direction", get_option(SweepSpec, "direction"), choice=True)
+@case_option("--dt", get_option(SolverOptions, "dt"), help="Time step (s) of rk4; 'auto' (default) picks a safe one.")
+@case_option("--method", get_option(SolverOptions, "method"), choice=True)
+@case_option("--rtol", get_option(SolverOptions, "rtol"), type=float)
+@case_option("--samples-per-s", get_option(RunOptions, "samples_per_s"), type=float)
+@case_option("--save-samples-per-s", get_option(RunOptions, "save_samples_per_s"), type=float)
+@case_option("--hook-load", HOOK_LOAD, help="Hook load of a string case (N, kN, MN).")
+@case_option("--stabilisers", get_option(StabiliserSettings, "count"), type=int,
+             help="Number of stabilisers of a string case.")
 @click.option("--checkpoint", default=None, help="Checkpoint folder (default: OUT + '.ckpt').")
 @click.option("--resume", is_flag=True, help="Continue an interrupted run from its checkpoint.")
 @click.option("--allow-unstable-dt", is_flag=True, help="Skip the explicit stability check (for experiments).")

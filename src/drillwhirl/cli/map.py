@@ -15,11 +15,14 @@ from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_tim
 from ..map.run import cells_path, run_map
 from ..map.spec import MapSpec
 from ..map.spec import INITIAL_DEFAULT
-from ..schema import choices
+from ..case.case import EXCITE_MODE, HOOK_LOAD
+from ..integrate.solve import SolverOptions
+from ..reduce.settings import StabiliserSettings
+from ..schema import choices, get_option
 from ..sweep.options import RunOptions
 from ..netcdf import write_dataset
 from ..units import parse_quantity
-from .options import int_option, netcdf_out
+from .options import CaseOption, case_option, int_option, netcdf_out
 
 
 @click.command("map")
@@ -29,15 +32,17 @@ from .options import int_option, netcdf_out
 @click.option("--param", default=None, help="NAME=START:STOP:COUNT (SI, or with units), NAME one of: "
                                             + ", ".join(k for k in PARAMETERS if k != "hook_load") + ".")
 @click.option("--dwell", default=None, help="Simulated time per cell (s); default max(1000 s, 20/lowest speed).")
-@click.option("--initial", default=INITIAL_DEFAULT, show_default=True,
+@click.option("--initial", cls=CaseOption, declared=get_option(RunOptions, "initial"), default=INITIAL_DEFAULT,
+              show_default=True,
               help="Start of every cell: " + " or ".join(choices(RunOptions, "initial")) + ".")
 @click.option("--workers", default=None, help="Worker processes of the local Dask cluster (default: one per core).")
 @click.option("--scheduler", default=None, help="Address of a running Dask scheduler (e.g. tcp://host:8786).")
 @click.option("--serial", is_flag=True, help="Run the cells one after another in this process (no Dask).")
-@click.option("--hook-load", default=None, help="Hook load of a string case for a --param map (N, kN, MN).")
-@click.option("--stabilisers", default=None, help="Number of stabilisers of a string case (default 5).")
-@click.option("--excite-mode", default=None, help="Tune the unbalance to this lateral mode.")
-@click.option("--dt", default=None, help="Time step of rk4 (s); default: auto per cell.")
+@case_option("--hook-load", HOOK_LOAD, help="Hook load of a string case for a --param map (N, kN, MN).")
+@case_option("--stabilisers", get_option(StabiliserSettings, "count"),
+             help="Number of stabilisers of a string case (default 5).")
+@case_option("--excite-mode", EXCITE_MODE, help="Tune the unbalance to this lateral mode.")
+@case_option("--dt", get_option(SolverOptions, "dt"), help="Time step of rk4 (s); default: auto per cell.")
 @click.option("--progress/--no-progress", default=True, help="Show a progress bar counting cells.")
 @click.option("--out", required=True, help="Map file (netCDF, .nc); finished cells are kept in OUT.cells/.")
 def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, scheduler, serial, hook_load, stabilisers,

@@ -14,10 +14,14 @@ import click
 import numpy as np
 
 from ..case import load_case
+from ..case.case import EXCITE_MODE, HOOK_LOAD
 from ..errors import InputError
 from ..model.modes import lateral_modes, modal_participation, torsional_modes, tune_to_mode
 from ..study import case_reduction
+from ..reduce.settings import StabiliserSettings
+from ..schema import get_option
 from ..units import parse_quantity
+from .options import case_option
 
 __all__ = ["reduce", "COMMANDS", "reduction_summary"]
 
@@ -97,11 +101,12 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
 
 @click.command("reduce")
 @click.argument("case_name", metavar="CASE")
-@click.option("--hook-load", default=None, help="Hook load (N, kN, MN; e.g. 2.1MN). Default: the case's hook_load_n.")
-@click.option("--stabilisers", type=int, default=None, help="Number of stabilisers (equally spaced).")
-@click.option("--form", type=click.Choice(["condensed", "nearest-neighbour"]), default=None,
+@case_option("--hook-load", HOOK_LOAD, help="Hook load (N, kN, MN; e.g. 2.1MN). Default: the case's hook_load_n.")
+@case_option("--stabilisers", get_option(StabiliserSettings, "count"), type=int,
+             help="Number of stabilisers (equally spaced).")
+@case_option("--form", get_option(StabiliserSettings, "form"), choice=True,
               help="Lateral stiffness: Guyan condensation (default) or the paper's Eq. 19 chain.")
-@click.option("--excite-mode", type=int, default=None, help="Tune the unbalance to this lateral mode.")
+@case_option("--excite-mode", EXCITE_MODE, type=int, help="Tune the unbalance to this lateral mode.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 def reduce(case_name: str, hook_load, stabilisers, form, excite_mode, as_json: bool) -> None:
     """Reduce a string case to its stabiliser chain and compare frequencies with the FE model."""
