@@ -30,10 +30,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Any
 
 from ..errors import InputError
-from ..schema import Validated, option
+from ..schema import Validated, check_keys, option
 
 __all__ = [
     "BOUNDARY_CONDITIONS",
@@ -266,7 +265,7 @@ def string_from_table(table: dict, where: str = "string") -> DrillString:
     """
     if not isinstance(table, dict):
         raise InputError(where, table, "a table with keys " + ", ".join(("sections",) + DrillString.file_keys()))
-    vals = DrillString.values_from_table(table, where, extra_keys=("sections",))
+    check_keys(table, ("sections",) + DrillString.file_keys(), where)
     raw = table.get("sections")
     if not isinstance(raw, list) or not raw:
         raise InputError(f"{where}.sections", raw, "a non-empty array of tables [[string.sections]], top first")

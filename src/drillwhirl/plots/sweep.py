@@ -82,7 +82,7 @@ def _waterfall(ds, direction: str, var: str, freq: str, ax, signed: bool):
     if signed:
         ax.plot(-R_over_d * sp, sp, "r--", lw=0.8, label=f"f = −(R/δ)·spin = −{R_over_d:g}·spin")
     else:
-        ax.plot(R_over_d * sp, sp, "r--", lw=0.8, label=f"|f| = (R/δ)·spin")
+        ax.plot(R_over_d * sp, sp, "r--", lw=0.8, label="|f| = (R/δ)·spin")
     ax.set_ylabel("drive speed (Hz)")
     ax.set_xlabel("response frequency (Hz)" + (" (negative: backward whirl)" if signed else ""))
     ax.legend(loc="upper right", fontsize=7, framealpha=0.6)

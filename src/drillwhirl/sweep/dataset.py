@@ -21,7 +21,6 @@ statistics are attributes (``parameters_json``, ``run_options_json``,
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import asdict
 
 import numpy as np

@@ -1,41 +1,18 @@
-"""Options declared once: unit, range, default and doc, read from files and the API alike.
-
-An option is a field of a frozen dataclass declared with :func:`option`; the declaration
-(an :class:`Option` in the field's metadata) is the only place that states its kind, SI
-unit, allowed range, default, the key it has in a case file and its documentation.  The
-dataclass default *is* the declared default, :meth:`Validated.from_table` reads a case-file
-table through the same declarations, the CLI takes its choices from :func:`choices`, and
-:meth:`Validated.__post_init__` validates values passed through the API with the same
-rules.  So a default, a range or a list of choices cannot drift between the API, the case
-files and the command line.
-
-Naming: the attribute is the quantity's name in code (``slip_velocity``); its ``key`` is
-the name in files -- case-file tables and Dataset attributes -- where the SI unit is
-written into the name (``slip_velocity_m_per_s``) and a plain SI number is expected.
-Options declared with ``strings=True`` (keys without a unit suffix, as in BHA cases) take
-either a plain SI number or a string with a unit (``"8.5 in"``), converted by
-:mod:`drillwhirl.units`.
-
-Every failure is an :class:`~drillwhirl.errors.InputError` that names the dotted field
-(``contact.slip_velocity_m_per_s``), the value and what is allowed, with units; unknown
-keys get a "did you mean" suggestion.
-"""
+"""The declaration of one option (:class:`Option`) and the dataclass field that carries it."""
 from __future__ import annotations
 
-import contextlib
-import contextvars
-import difflib
 import math
 from dataclasses import dataclass, field, fields, replace
-from typing import Any, ClassVar, Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
-from .errors import InputError
-from .units import to_si
+from ..errors import InputError
+from ..units import to_si
+from .checks import check_stiffness_matrix, did_you_mean, is_number
 
-__all__ = ["REQUIRED", "Option", "option", "options", "get_option", "choices", "Validated", "check_keys",
-           "check_stiffness_matrix", "did_you_mean", "is_number"]
+__all__ = ["KINDS", "REQUIRED", "Option", "choices", "get_option", "option", "options"]
+
 
 class _Required:
     """Marker of an option without a default (it must be given)."""
@@ -47,17 +24,6 @@ class _Required:
 REQUIRED = _Required()
 
 KINDS = ("float", "int", "bool", "choice", "str", "floats", "matrix", "names")
-
-
-def is_number(v: Any) -> bool:
-    """True for real numbers (int or float, NumPy included), False for bools."""
-    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(v, (bool, np.bool_))
-
-
-def did_you_mean(word: str, allowed: Iterable[str]) -> str:
-    """``"did you mean 'x'? "`` for the closest allowed word, or ``""``."""
-    close = difflib.get_close_matches(str(word), list(allowed), n=1, cutoff=0.6)
-    return f"did you mean {close[0]!r}? " if close else ""
 
 
 @dataclass(frozen=True)
@@ -287,132 +253,3 @@ def get_option(cls, name: str) -> Option:
 def choices(cls, name: str) -> tuple[str, ...]:
     """The allowed values of a ``choice`` option (for CLI choices)."""
     return get_option(cls, name).choices
-
-
-def check_keys(table: Any, allowed: Sequence[str], where: str) -> None:
-    """Reject keys of ``table`` that are not ``allowed`` (with a close-match suggestion)."""
-    if not isinstance(table, dict):
-        raise InputError(where, table, "a TOML table")
-    for key in table:
-        if key not in allowed:
-            raise InputError(f"{where}.{key}" if where else str(key), table[key],
-                             f"unknown key; {did_you_mean(key, allowed)}allowed keys: {', '.join(allowed)}")
-
-
-def check_stiffness_matrix(a: np.ndarray, path: str, units: str) -> None:
-    """A stiffness matrix must be square, finite, symmetric and positive semi-definite."""
-    if a.ndim != 2 or a.shape[0] != a.shape[1]:
-        raise InputError(path, a.tolist(), "a square matrix")
-    if not np.all(np.isfinite(a)):
-        raise InputError(path, a.tolist(), f"finite entries ({units})")
-    scale = max(1e-300, float(np.abs(a).max())) if a.size else 1.0
-    asym = np.abs(a - a.T).max() if a.size else 0.0
-    if asym > 1e-9 * scale:
-        i, j = np.unravel_index(int(np.argmax(np.abs(a - a.T))), a.shape)
-        raise InputError(f"{path}[{i}][{j}]", float(a[i, j]),
-                         f"a symmetric matrix: entry [{j}][{i}] is {a[j, i]:g} {units}")
-    w = np.linalg.eigvalsh(0.5 * (a + a.T)) if a.size else np.zeros(1)
-    if w.min() < -1e-9 * scale:
-        raise InputError(path, a.tolist(), f"a positive semi-definite matrix (smallest eigenvalue {w.min():g} {units})")
-
-
-_WHERE: contextvars.ContextVar[str | None] = contextvars.ContextVar("drillwhirl_schema_where", default=None)
-
-
-@contextlib.contextmanager
-def _reading(where: str):
-    token = _WHERE.set(where)
-    try:
-        yield
-    finally:
-        _WHERE.reset(token)
-
-
-class Validated:
-    """Mixin of frozen dataclasses whose fields are declared with :func:`option`.
-
-    ``__post_init__`` converts and validates every declared field (so the API is held to
-    the rules of the case files); subclasses add cross-field checks in :meth:`_check`
-    and give the number of elements of per-element options in :meth:`_count`.
-    ``TABLE`` is the name of the case-file table (the prefix of error paths).
-    """
-
-    TABLE: ClassVar[str] = ""
-
-    def _count(self) -> int | None:
-        """Number of elements of ``floats``/``names``/``matrix`` options (None: free)."""
-        return None
-
-    def _check(self, where: str) -> None:
-        """Cross-field checks (after every field is converted)."""
-
-    def _where(self) -> str:
-        """Prefix of error paths: the table being read, else :meth:`_api_where`."""
-        return _WHERE.get() or self._api_where()
-
-    def _api_where(self) -> str:
-        """Prefix of error paths for values passed through the API (default ``TABLE``)."""
-        return self.TABLE
-
-    def __post_init__(self) -> None:
-        where = self._where()
-        for o in options(self):
-            if o.kind in ("floats", "names", "matrix"):
-                continue
-            object.__setattr__(self, o.name, o.convert(getattr(self, o.name), _path(where, o.file_key)))
-        n = self._count()
-        for o in options(self):
-            if o.kind in ("floats", "names", "matrix"):
-                object.__setattr__(self, o.name, o.convert(getattr(self, o.name), _path(where, o.file_key), n))
-        self._check(where)
-
-    @classmethod
-    def file_keys(cls) -> tuple[str, ...]:
-        """The keys of the case-file table (API-only options left out)."""
-        return tuple(o.file_key for o in options(cls) if o.in_files)
-
-    @classmethod
-    def values_from_table(cls, table: Any, where: str | None = None, case_kind: str | None = None,
-                          extra_keys: Sequence[str] = ()) -> dict:
-        """Attribute values read from a case-file ``table`` (keys checked; absent keys take
-        the declared default, or the ``case_kind``'s default where one is declared)."""
-        where = cls.TABLE if where is None else where
-        check_keys(table, tuple(cls.file_keys()) + tuple(extra_keys), where)
-        out = {}
-        for o in options(cls):
-            if not o.in_files:
-                continue
-            if o.file_key in table:
-                out[o.name] = table[o.file_key]
-            elif o.required:
-                out[o.name] = None            # "required" is reported by the conversion
-            elif case_kind is not None and case_kind in dict(o.kind_defaults):
-                out[o.name] = o.default_for(case_kind)
-        return out
-
-    @classmethod
-    def from_table(cls, table: Any, where: str | None = None, case_kind: str | None = None, **extra):
-        """An instance from a case-file table (see :meth:`values_from_table`); errors name
-        ``where.key``."""
-        where = cls.TABLE if where is None else where
-        vals = cls.values_from_table({} if table is None else table, where, case_kind)
-        with _reading(where):
-            return cls(**{**vals, **extra})
-
-    def to_table(self) -> dict:
-        """The case-file table of this instance (inverse of :meth:`from_table`; None left out)."""
-        out = {}
-        for o in options(self):
-            v = getattr(self, o.name)
-            if v is None or not o.in_files:
-                continue
-            if isinstance(v, np.ndarray):
-                v = v.tolist()
-            elif isinstance(v, tuple):
-                v = list(v)
-            out[o.file_key] = v
-        return out
-
-
-def _path(where: str, key: str) -> str:
-    return f"{where}.{key}" if where else key
