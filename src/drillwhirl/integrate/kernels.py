@@ -356,7 +356,13 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
     """One Rosenbrock(-W) step in transformed form (see :mod:`.tableaus`):
     (I − hγW) U_i = hγ [f(t + c_i h, u + Σ a_ij U_j) + Σ C_ij U_j / h + h d_i ∂f/∂t].
     Returns False if the W-operator could not be prepared (singular)."""
-    A, C, M, E, CS, D, gam, q = tab
+    A = tab.a
+    C = tab.c
+    M = tab.m
+    E = tab.e
+    CS = tab.stage_c
+    D = tab.d
+    gam = tab.gamma
     n = u.size
     ns = M.size
     hg = h * gam
@@ -423,7 +429,7 @@ def _adaptive_step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B, 
         for i in range(n):
             f1[i] = B[5, i]           # FSAL: the last stage is f(t+h, out)
         return True
-    ns = tab[2].size
+    ns = tab.m.size
     if not _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B[:ns], B[ns], B[ns + 1], B[ns + 2],
                     B[ns + 3], out, err):
         return False
@@ -449,7 +455,7 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, 
     if method == ADAPTIVE_DOPRI5:
         ns, q, facmax = 7, 4, 5.0
     else:
-        ns, q, facmax = tab[2].size, tab[7], 4.0 if tab[7] < 3 else 5.0
+        ns, q, facmax = tab.m.size, tab.embedded_order, 4.0 if tab.embedded_order < 3 else 5.0
     expo = -1.0 / (q + 1.0)
     f0 = np.empty(n)
     f1 = np.empty(n)

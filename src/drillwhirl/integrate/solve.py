@@ -15,9 +15,9 @@ import numpy as np
 
 from ..errors import InputError
 from . import kernels
-from .tableaus import METHOD_ORDER, ROSENBROCK_TABLEAUS
+from .tableaus import METHOD_ORDER, TABLEAUS, RosenbrockTableau
 
-METHODS = tuple(METHOD_ORDER)
+METHODS = tuple(TABLEAUS)
 
 
 
@@ -159,12 +159,17 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
                                 atol, h0, hmax, options.max_steps, out_t, out_u, st)
 
 
+_PLACEHOLDER = TABLEAUS["rosw3"]
+"""The tableau argument of the kernels for rk4 and dopri5, which bake their coefficients
+in: unused, it keeps one compiled signature for every method."""
+
+
 def _adaptive(method: str):
-    """Kernel method code and tableau of an adaptive method (the tableau is unused for
-    DOPRI5 but keeps one compiled signature)."""
-    if method == "dopri5":
-        return kernels.ADAPTIVE_DOPRI5, ROSENBROCK_TABLEAUS["rosw3"]
-    return kernels.ADAPTIVE_ROSENBROCK, ROSENBROCK_TABLEAUS[method]
+    """Kernel method code and tableau of an adaptive method."""
+    tab = TABLEAUS[method]
+    if isinstance(tab, RosenbrockTableau):
+        return kernels.ADAPTIVE_ROSENBROCK, tab
+    return kernels.ADAPTIVE_DOPRI5, _PLACEHOLDER
 
 
 def n_samples(duration: float, samples_per_s: float) -> tuple[int, float]:

@@ -1,7 +1,13 @@
-"""Butcher / Rosenbrock tableaus used by the integrators.
+"""Butcher / Rosenbrock tableaus used by the integrators, and the registry of methods.
 
-Each tableau is stored as plain floats so that the compiled kernels can bake them in as
-constants.  The Rosenbrock-W tableau is transformed once, here, into the form that needs
+Every method is a named tableau that carries its declared (global) order and the order of
+its embedded solution (:class:`ExplicitTableau`, :class:`RosenbrockTableau`);
+:data:`TABLEAUS` maps the method names to them, and :data:`METHOD_ORDER` is derived from
+it.  The declared orders are checked numerically in ``tests/test_core_integrators.py``.
+
+The coefficients are plain float arrays so that the compiled kernels can bake the
+explicit ones in as constants (:mod:`.steps`) or read the Rosenbrock ones by field name.
+The Rosenbrock-W tableau is transformed once, here, into the form that needs
 no Jacobian-vector products (Hairer & Wanner, *Solving ODEs II*, IV.7, Eq. 7.25):
 
 .. math::
@@ -15,7 +21,36 @@ with :math:`a' = A\\Gamma^{-1}`, :math:`c' = \\mathrm{diag}(\\gamma^{-1}) - \\Ga
 """
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
+
+
+class ExplicitTableau(NamedTuple):
+    """Butcher tableau of an explicit Runge-Kutta method (and of its embedded solution)."""
+
+    a: np.ndarray                 # stage coefficients a_ij (strictly lower triangular)
+    b: np.ndarray                 # weights of the solution
+    c: np.ndarray                 # stage times c_i
+    e: np.ndarray | None          # error weights b_i - b̂_i (None: no embedded solution)
+    order: int                    # declared global order of the solution
+    embedded_order: int | None    # order of the embedded solution (None: fixed step only)
+
+
+class RosenbrockTableau(NamedTuple):
+    """Rosenbrock(-W) tableau in the transformed form above (read by field name in the
+    kernels; Numba passes a named tuple of arrays and scalars as one struct)."""
+
+    a: np.ndarray           # a'_ij: stage arguments y_0 + Σ_j a'_ij U_j
+    c: np.ndarray           # c'_ij: the Σ_j c'_ij U_j / h terms
+    m: np.ndarray           # m_i: solution weights
+    e: np.ndarray           # m_i - m̂_i: error weights
+    stage_c: np.ndarray     # c_i: stage times
+    d: np.ndarray           # d_i: coefficients of h ∂f/∂t
+    gamma: float            # γ: diagonal of Γ, the operator is (I - hγW)
+    order: int              # declared global order of the solution
+    embedded_order: int     # order of the embedded solution (sets the step-size exponent)
+
 
 # --- Dormand & Prince 5(4) (FSAL, 7 stages) -------------------------------------------
 DP5_C = np.array([0.0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1.0, 1.0])
@@ -56,9 +91,6 @@ ROS_CC = np.diag(1.0 / np.diag(_Gamma)) - _Ginv  # c'_{ij} (strictly lower)
 ROS_M = _B @ _Ginv                          # m_i
 ROS_E = (_B - _BHAT) @ _Ginv                # error weights m_i - m̂_i
 
-METHOD_ORDER = {"rk4": 4, "dopri5": 5, "rosw3": 3}
-"""Declared (global) order of each method; tested in ``tests/test_integrate.py``."""
-
 # --- Rodas5P (Steinebach 2023): Rosenbrock, order 5, embedded 4, 8 stages, ----------
 # --- stiffly accurate main and embedded solutions (error estimate = last increment). --
 # Already in transformed form: (I/(hγ) − J) U_i = f(t+c_i h, y + Σ a_ij U_j) + Σ C_ij U_j / h + h d_i f_t.
@@ -97,9 +129,25 @@ RODAS5P_D = np.array([0.21193756319429014, -0.42387512638858027, -0.338462712623
 # ROS34PW2 in the same transformed form (d_i = Σ_j Γ_ij, the f_t coefficients)
 ROS_D = _Gamma.sum(axis=1)
 
-METHOD_ORDER["rodas5"] = 5
-ROSENBROCK_TABLEAUS = {
-    # name: (a', C, m, e, c, d, gamma, embedded order)
-    "rosw3": (ROS_A, ROS_CC / 1.0, ROS_M, ROS_E, ROS_C, ROS_D, ROS_GAMMA, 2),
-    "rodas5": (RODAS5P_A, RODAS5P_C, RODAS5P_M, RODAS5P_E, RODAS5P_STAGE_C, RODAS5P_D, RODAS5P_GAMMA, 4),
-}
+# --- the classical RK4 (fixed step; :func:`.steps._rk4_step` computes it in its textbook form)
+RK4_A = np.zeros((4, 4))
+RK4_A[1, 0] = 0.5
+RK4_A[2, 1] = 0.5
+RK4_A[3, 2] = 1.0
+
+RK4 = ExplicitTableau(a=RK4_A, b=np.array([1 / 6, 1 / 3, 1 / 3, 1 / 6]), c=np.array([0.0, 0.5, 0.5, 1.0]), e=None,
+                      order=4, embedded_order=None)
+DP5 = ExplicitTableau(a=DP5_A, b=DP5_B, c=DP5_C, e=DP5_E, order=5, embedded_order=4)
+ROS34PW2 = RosenbrockTableau(a=ROS_A, c=ROS_CC / 1.0, m=ROS_M, e=ROS_E, stage_c=ROS_C, d=ROS_D, gamma=ROS_GAMMA,
+                             order=3, embedded_order=2)
+RODAS5P = RosenbrockTableau(a=RODAS5P_A, c=RODAS5P_C, m=RODAS5P_M, e=RODAS5P_E, stage_c=RODAS5P_STAGE_C,
+                            d=RODAS5P_D, gamma=RODAS5P_GAMMA, order=5, embedded_order=4)
+
+TABLEAUS = {"rk4": RK4, "dopri5": DP5, "rosw3": ROS34PW2, "rodas5": RODAS5P}
+"""The methods, by the name of ``SolverOptions.method``: the one registry (its order is
+the order of ``METHODS`` in messages)."""
+
+METHOD_ORDER = {name: tab.order for name, tab in TABLEAUS.items()}
+"""Declared (global) order of each method; tested in ``tests/test_core_integrators.py``."""
+
+ROSENBROCK_TABLEAUS = {name: tab for name, tab in TABLEAUS.items() if isinstance(tab, RosenbrockTableau)}
