@@ -143,8 +143,11 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
         if options.dt is None:
             raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
         stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-        return kernels.run_rk4(problem.rhs, problem.switch, problem.guard, problem.freeze, problem.args,
-                               problem.n_switch,
+        wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
+        wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
+        work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
+        return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze, problem.args,
+                               work, _PLACEHOLDER, problem.n_switch,
                                float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
@@ -200,8 +203,9 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
             if options.dt is None:
                 raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
             stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-            status, done = S.run_rk4(problem.args, problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
-                                     out_t, out_u, st)
+            work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
+            status, done = S.run_rk4(problem.args, work, _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride,
+                                     stride, n_out, out_t, out_u, st)
         else:
             hmax = options.h_max if options.h_max is not None else dt_out
             h0 = options.dt if options.dt is not None else min(hmax, 1e-3)

@@ -7,42 +7,89 @@ and re-saving such an index fails ("underlying object has vanished").  So for a 
 that lives in an importable module, :func:`specialise` writes the *same* kernel source
 with those parameters removed and the callables imported as globals from the model
 module, into a real file in the Numba cache folder, and imports it.  Its functions are
-cached on disk like any other (the file is rewritten only when its text changes), and
-there is still one source of truth: :mod:`.kernels`.
+cached on disk like any other (the file is rewritten only when its text changes: the
+kernels or the model module's source), and
+there is still one source of truth: :mod:`.kernels` and the modules it is split into.
+
+The kernels are *discovered*: every njit function of the modules of this package that has
+a parameter named like a callable (:data:`CALLABLES`) is rewritten; every other global
+those functions use is imported from the module of the function.  A kernel that passes a
+callable under another name, or a global that two modules define differently, stops the
+generation with an error instead of producing a module that silently differs.
 """
 from __future__ import annotations
 
 import ast
+import builtins
 import functools
+import hashlib
+import importlib
 import importlib.util
 import inspect
 import os
+import pkgutil
 import sys
 import tempfile
 import threading
 from pathlib import Path
 
-from . import kernels
-
 CALLABLES = ("rhs", "switch", "guard", "freeze", "wprep", "wsolve")
-KERNELS = ("_locate", "_begin", "_admissible", "_rk4_step", "run_rk4", "_dp5_step", "_rb_step", "_adaptive_step", "run_adaptive")
+
+
+def _is_njit(d) -> bool:
+    f = d.func if isinstance(d, ast.Call) else d
+    return isinstance(f, ast.Name) and f.id == "njit"
+
+
+def _params(node) -> list[str]:
+    return [a.arg for a in node.args.args]
+
+
+def _kernel_defs(module) -> list[ast.FunctionDef]:
+    """The njit functions of ``module`` that take a callable parameter."""
+    tree = ast.parse(inspect.getsource(module))
+    return [n for n in tree.body if isinstance(n, ast.FunctionDef) and any(_is_njit(d) for d in n.decorator_list)
+            and set(_params(n)) & set(CALLABLES)]
+
+
+def _modules():
+    """The modules of this package that define kernels, in import order of their names."""
+    pkg = importlib.import_module(__package__)
+    mods = []
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name):
+        if info.name == "specialise":
+            continue
+        mod = importlib.import_module(f"{__package__}.{info.name}")
+        if _kernel_defs(mod):
+            mods.append(mod)
+    return mods
 
 
 class _Strip(ast.NodeTransformer):
     """Drop the callable parameters from kernel definitions and from calls between kernels."""
 
+    def __init__(self, kernels: dict[str, int]):
+        self.kernels = kernels      # name -> number of parameters left
+
     def visit_FunctionDef(self, node):
         self.generic_visit(node)
-        if node.name in KERNELS:
-            node.args.args = [a for a in node.args.args if a.arg not in CALLABLES]
-            node.decorator_list = [ast.parse("njit(cache=True)").body[0].value if _is_plain(d) else
-                                   _with_cache(d) for d in node.decorator_list]
+        node.args.args = [a for a in node.args.args if a.arg not in CALLABLES]
+        node.decorator_list = [ast.parse("njit(cache=True)").body[0].value if _is_plain(d) else
+                               _with_cache(d) for d in node.decorator_list]
         return node
 
     def visit_Call(self, node):
         self.generic_visit(node)
-        if isinstance(node.func, ast.Name) and node.func.id in KERNELS:
+        if isinstance(node.func, ast.Name) and node.func.id in self.kernels:
+            if node.keywords:
+                raise RuntimeError(f"specialise: call of kernel {node.func.id} with keyword arguments")
             node.args = [a for a in node.args if not (isinstance(a, ast.Name) and a.id in CALLABLES)]
+            if len(node.args) != self.kernels[node.func.id]:
+                raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes a callable under another "
+                                   f"name than {CALLABLES} (line {node.lineno})")
+        elif any(isinstance(a, ast.Name) and a.id in CALLABLES for a in node.args):
+            raise RuntimeError(f"specialise: {ast.unparse(node.func)} is passed a callable but is not a kernel "
+                               f"(an njit function with a callable parameter; line {node.lineno})")
         return node
 
 
@@ -57,27 +104,50 @@ def _with_cache(d):
 
 
 def _source(model_module: str) -> str:
-    tree = ast.parse(inspect.getsource(kernels))
+    defs = [(mod, node) for mod in _modules() for node in _kernel_defs(mod)]
+    kernels = {node.name: len([p for p in _params(node) if p not in CALLABLES]) for _, node in defs}
+    if len(kernels) != len(defs):
+        raise RuntimeError("specialise: two kernels share a name")
+    imports: dict[str, tuple[str, object]] = {}     # global name -> (home module, object)
     keep = []
-    for node in tree.body:
-        if isinstance(node, ast.FunctionDef) and node.name in KERNELS:
-            keep.append(_Strip().visit(node))
-    shared = [n for n in vars(kernels) if not n.startswith("__") and n not in KERNELS
-              and not inspect.ismodule(getattr(kernels, n)) and n not in ("annotations",)
-              and n not in ("no_wprep", "no_wsolve", "no_freeze")
-              and not (inspect.isfunction(getattr(kernels, n)))]
-    helpers = ["_hermite", "_all_finite", "_err_norm", "_force_sign", "_illinois_next", "_record", "_start_record"]
+    for mod, node in defs:
+        used = {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
+        local = set(_params(node)) | {n.id for n in ast.walk(node) if isinstance(n, ast.Name)
+                                      and isinstance(n.ctx, ast.Store)}
+        for name in sorted(used - local - set(kernels) - set(CALLABLES) - {"np", "njit"}):
+            if not hasattr(mod, name):
+                if hasattr(builtins, name):
+                    continue
+                raise RuntimeError(f"specialise: {mod.__name__}.{node.name} uses an unknown global {name}")
+            obj = getattr(mod, name)
+            if inspect.ismodule(obj):
+                raise RuntimeError(f"specialise: {mod.__name__}.{node.name} uses module {name} (only np is imported)")
+            if name in imports and imports[name][1] is not obj:
+                raise RuntimeError(f"specialise: global {name} differs between {imports[name][0]} and {mod.__name__}")
+            imports.setdefault(name, (mod.__name__, obj))
+        keep.append(_Strip(kernels).visit(node))
+    by_home: dict[str, list[str]] = {}
+    for name, (home, _) in imports.items():
+        by_home.setdefault(home, []).append(name)
     head = [
-        f'"""Generated by drillwhirl.integrate.specialise from drillwhirl.integrate.kernels for {model_module}.',
+        f'"""Generated by drillwhirl.integrate.specialise from the kernels of drillwhirl.integrate for {model_module}.',
         'Do not edit: it is rewritten when the kernels change."""',
+        f"# model source sha256 {_fingerprint(model_module)} (a new model source rewrites this file, so that",
+        "# Numba recompiles the kernels: it checks only the stamp of this file)",
         "import numpy as np",
         "from numba import njit",
         f"from {model_module} import {', '.join(CALLABLES)}",
-        f"from drillwhirl.integrate.kernels import {', '.join(sorted(set(shared + helpers)))}",
-        "",
     ]
-    body = "\n\n".join(ast.unparse(n) for n in keep)
-    return "\n".join(head) + "\n" + body + "\n"
+    head += [f"from {home} import {', '.join(sorted(names))}" for home, names in sorted(by_home.items())]
+    body = "\n\n\n".join(ast.unparse(n) for n in keep)
+    return "\n".join(head) + "\n\n\n" + body + "\n"
+
+
+def _fingerprint(model_module: str) -> str:
+    spec = importlib.util.find_spec(model_module)
+    if spec is None or not spec.origin or not os.path.isfile(spec.origin):
+        return "unknown"
+    return hashlib.sha256(Path(spec.origin).read_bytes()).hexdigest()[:16]
 
 
 _LOCK = threading.Lock()  # one thread at a time: CPython 3.11's ast is not thread-safe
@@ -85,8 +155,8 @@ _LOCK = threading.Lock()  # one thread at a time: CPython 3.11's ast is not thre
 
 def specialise(model_module: str):
     """The kernels of :mod:`.kernels` bound to ``model_module``'s callables (a module
-    whose functions ``run_rk4`` and ``run_adaptive`` take the same
-    arguments as the generic kernels minus the callables).  Thread-safe."""
+    whose functions ``run_rk4`` and ``run_adaptive`` take the same arguments as the
+    generic kernels minus the callables).  Thread-safe."""
     with _LOCK:
         return _specialise(model_module)
 
