@@ -16,9 +16,9 @@ import numpy as np
 from ..errors import InputError
 from ..schema import Validated, option
 from . import kernels
-from .tableaus import METHOD_ORDER, ROSENBROCK_TABLEAUS
+from .tableaus import METHOD_ORDER, TABLEAUS, RosenbrockTableau
 
-METHODS = tuple(METHOD_ORDER)
+METHODS = tuple(TABLEAUS)
 
 
 
@@ -139,8 +139,11 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
         if options.dt is None:
             raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
         stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-        return kernels.run_rk4(problem.rhs, problem.switch, problem.guard, problem.freeze, problem.args,
-                               problem.n_switch,
+        wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
+        wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
+        work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
+        return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze, problem.args,
+                               work, _PLACEHOLDER, problem.n_switch,
                                float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
@@ -155,12 +158,17 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
                                 atol, h0, hmax, options.max_steps, out_t, out_u, st)
 
 
+_PLACEHOLDER = TABLEAUS["rosw3"]
+"""The tableau argument of the kernels for rk4 and dopri5, which bake their coefficients
+in: unused, it keeps one compiled signature for every method."""
+
+
 def _adaptive(method: str):
-    """Kernel method code and tableau of an adaptive method (the tableau is unused for
-    DOPRI5 but keeps one compiled signature)."""
-    if method == "dopri5":
-        return kernels.ADAPTIVE_DOPRI5, ROSENBROCK_TABLEAUS["rosw3"]
-    return kernels.ADAPTIVE_ROSENBROCK, ROSENBROCK_TABLEAUS[method]
+    """Kernel method code and tableau of an adaptive method."""
+    tab = TABLEAUS[method]
+    if isinstance(tab, RosenbrockTableau):
+        return kernels.ADAPTIVE_ROSENBROCK, tab
+    return kernels.ADAPTIVE_DOPRI5, _PLACEHOLDER
 
 
 def n_samples(duration: float, samples_per_s: float) -> tuple[int, float]:
@@ -191,8 +199,9 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
             if options.dt is None:
                 raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
             stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-            status, done = S.run_rk4(problem.args, problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
-                                     out_t, out_u, st)
+            work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
+            status, done = S.run_rk4(problem.args, work, _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride,
+                                     stride, n_out, out_t, out_u, st)
         else:
             hmax = options.h_max if options.h_max is not None else dt_out
             h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
