@@ -27,7 +27,7 @@ def part_a() -> None:
     from scipy.integrate import solve_ivp
 
     from drillwhirl.case import load_case
-    from drillwhirl.integrate.solve import SolverOptions, solve
+    from drillwhirl.integrate.solver import SolverOptions, solve
     from drillwhirl.model import dynamics as dyn
     from drillwhirl.model.initial import initial_state
     from drillwhirl.model.stability import auto_time_step

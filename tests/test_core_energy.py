@@ -24,7 +24,7 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.integrate.solve import SolverOptions, solve
+from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.chain import chain_stiffness
 from drillwhirl.model.observe import energy, observe

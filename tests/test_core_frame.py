@@ -17,7 +17,7 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.integrate.solve import SolverOptions, solve
+from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.observe import observe
 

@@ -78,7 +78,7 @@ def test_api_rejects_bad_case(name):
 
 
 def test_api_rejects_bad_programmes_and_options(paper_case):
-    from drillwhirl.integrate.solve import SolverOptions
+    from drillwhirl.integrate.solver import SolverOptions
     from drillwhirl.model.initial import initial_state
     from drillwhirl.sweep.programme import hold, stepped
     from drillwhirl.sweep.runner import RunOptions

@@ -26,7 +26,7 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.integrate.solve import SolverOptions, solve
+from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.integrate.tableaus import METHOD_ORDER
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.observe import observe

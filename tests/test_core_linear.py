@@ -29,7 +29,7 @@ import math
 import numpy as np
 import pytest
 
-from drillwhirl.integrate.solve import SolverOptions, solve
+from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.chain import ContactLaw
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from drillwhirl.sweep.programme import SweepSpec
-from drillwhirl.integrate.solve import SolverOptions
+from drillwhirl.integrate.solver import SolverOptions
 from drillwhirl.model.stability import auto_time_step
 from drillwhirl.sweep.programme import hold
 from drillwhirl.sweep.runner import RunOptions, run_programme

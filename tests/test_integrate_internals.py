@@ -19,8 +19,8 @@ import pytest
 from numba import njit
 from numba.core.registry import CPUDispatcher
 
-from drillwhirl.integrate import kernels, solve as solve_mod, specialise, steps, tableaus
-from drillwhirl.integrate.solve import Problem, SolverOptions, solve
+from drillwhirl.integrate import kernels, solver as solve_mod, specialise, steps, tableaus
+from drillwhirl.integrate.solver import Problem, SolverOptions, solve
 from drillwhirl.integrate.tableaus import METHOD_ORDER, TABLEAUS, ExplicitTableau, RosenbrockTableau
 
 DECLARED = {"rk4": (4, None), "dopri5": (5, 4), "rosw3": (3, 2), "rodas5": (5, 4)}

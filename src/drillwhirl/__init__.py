@@ -32,7 +32,7 @@ from .beam import natural_frequencies  # noqa: E402
 from .case import Case, case_from_table, load_case, load_string, preset_names  # noqa: E402
 from .contact.wall import ContactLaw  # noqa: E402
 from .errors import DivergenceError, DrillwhirlError, DrillwhirlWarning, InputError, StabilityError  # noqa: E402
-from .integrate.solve import SolverOptions  # noqa: E402
+from .integrate.solver import SolverOptions  # noqa: E402
 from .map import MapSpec, run_map  # noqa: E402
 from .model.chain import DiscChain, chain_stiffness  # noqa: E402
 from .model.modes import ChainModes, lateral_modes, modal_participation, torsional_modes, tune_to_mode  # noqa: E402

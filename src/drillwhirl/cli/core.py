@@ -12,7 +12,7 @@ import numpy as np
 from ..case import load_case, preset_names, read_case_text
 from ..case.case import EXCITE_MODE, HOOK_LOAD
 from ..errors import DivergenceError, InputError
-from ..integrate.solve import SolverOptions
+from ..integrate.solver import SolverOptions
 from ..model.modes import lateral_modes, modal_participation, torsional_modes
 from ..netcdf import write_dataset
 from ..reduce.settings import StabiliserSettings

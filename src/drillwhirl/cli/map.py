@@ -16,7 +16,7 @@ from ..map.run import cells_path, run_map
 from ..map.spec import MapSpec
 from ..map.spec import INITIAL_DEFAULT
 from ..case.case import EXCITE_MODE, HOOK_LOAD
-from ..integrate.solve import SolverOptions
+from ..integrate.solver import SolverOptions
 from ..reduce.settings import StabiliserSettings
 from ..schema import choices, get_option
 from ..sweep.options import RunOptions

@@ -465,10 +465,10 @@ def make_work(n: int) -> np.ndarray:
 
 
 def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor: float | None = None):
-    """A :class:`~drillwhirl.integrate.solve.Problem` for ``chain`` (drive set later
+    """A :class:`~drillwhirl.integrate.solver.Problem` for ``chain`` (drive set later
     with :func:`set_drive`).  ``frequency_hz`` sets the velocity scale of the absolute
     tolerances."""
-    from ..integrate.solve import Problem
+    from ..integrate.solver import Problem
 
     args = pack(chain, max_radius_factor)
     # module=__name__: the integrators are specialised for this module's callables and

@@ -1,13 +1,13 @@
 """Run options: how a programme is integrated, sampled and analysed (separate from the
 model).  The ``[run]`` table of a case file is the union of the options declared here and
-in :class:`~drillwhirl.integrate.solve.SolverOptions` and
+in :class:`~drillwhirl.integrate.solver.SolverOptions` and
 :class:`~drillwhirl.spectrum.averaged.SpectrumOptions`, flat."""
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field, replace
 
 from ..errors import InputError
-from ..integrate.solve import SolverOptions
+from ..integrate.solver import SolverOptions
 from ..model.initial import KINDS as INITIAL_KINDS
 from ..schema import Validated, check_keys, option
 from ..spectrum.averaged import SpectrumOptions

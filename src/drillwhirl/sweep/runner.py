@@ -24,7 +24,7 @@ from dataclasses import asdict, replace
 import numpy as np
 
 from ..errors import DivergenceError, InputError
-from ..integrate.solve import STATUS_TEXT, solve
+from ..integrate.solver import STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
