@@ -4,7 +4,7 @@ Dimensions: ``step`` (speed steps), ``disc``, ``time`` (decimated samples),
 ``frequency`` (one-sided grid, Hz) and ``frequency_full`` (signed grid, Hz).
 
 Per step: ``speed_hz(step)``, ``direction(step)`` ('up'/'down'/'hold'),
-``step_start_s``, ``dwell_s`` and the reductions of :data:`~drillwhirl.sweep.runner.STEP_VARS`
+``step_start_s``, ``dwell_s`` and the reductions of :data:`~drillwhirl.sweep.reductions.STEP_VARS`
 over (step, disc), among them ``contact_fraction``, ``peak_hz`` (signed, full spectrum),
 ``peak_onesided_hz`` and ``whirl_hz``; spectra ``spectrum_x(step, disc, frequency)`` and
 ``spectrum_full(step, disc, frequency_full)``.
@@ -29,6 +29,7 @@ import xarray as xr
 from .._version import __version__
 from ..model.chain import DiscChain
 from ..regime.classify import add_regimes
+from .reductions import STEP_VARS
 
 
 def chain_parameters(chain: DiscChain) -> dict:
@@ -45,8 +46,6 @@ def chain_parameters(chain: DiscChain) -> dict:
 def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str = "",
                   case_attrs: dict | None = None) -> xr.Dataset:
     """Assemble the Dataset from a :class:`~drillwhirl.sweep.runner.SweepState`."""
-    from .runner import STEP_VARS
-
     n = chain.n
     ns = state.next_step
     f1, f2 = grids

@@ -32,30 +32,10 @@ from ..model.observe import observe
 from ..model.stability import auto_time_step
 from ..spectrum.averaged import averaged_spectra, frequency_grids, peak_frequency
 from .options import RunOptions
+from .reductions import STEP_VARS
 from .programme import SpeedStep
 
 TWO_PI = 2.0 * math.pi
-
-
-# per-step scalar quantities (name -> (units, long_name)); each has dims (step, disc)
-STEP_VARS = {
-    "contact_fraction": ("1", "fraction of analysed samples with the wall pushing (F_n > 0)"),
-    "peak_hz": ("Hz", "frequency of the full-spectrum peak of z = x + i y (negative: backward whirl)"),
-    "peak_onesided_hz": ("Hz", "frequency of the one-sided spectrum peak of x"),
-    "peak_amplitude_m": ("m", "amplitude of the full-spectrum peak"),
-    "whirl_hz": ("Hz", "mean orbital angular speed of the disc centre / 2π (negative: backward)"),
-    "rho_mean_over_clearance": ("1", "mean radial position / clearance"),
-    "rho_max_over_clearance": ("1", "largest radial position / clearance"),
-    "rho_min_over_clearance": ("1", "smallest radial position / clearance"),
-    "max_normal_force_n": ("N", "largest wall normal force"),
-    "mean_normal_force_n": ("N", "mean wall normal force"),
-    "slip_mean_m_per_s": ("m/s", "mean |V_rel| while in contact (NaN without contact)"),
-    "spin_mean_hz": ("Hz", "mean absolute spin (Ψ̇ + θ̇)/2π"),
-    "spin_min_hz": ("Hz", "smallest absolute spin / 2π"),
-    "spin_max_hz": ("Hz", "largest absolute spin / 2π"),
-    "friction_power_max_w": ("W", "largest friction power F_t·V_rel over the step (never > 0)"),
-    "contact_onsets": ("1", "number of contact onsets (impacts) in the analysed part"),
-}
 
 
 def _config_hash(chain: DiscChain, steps, options: RunOptions, u0: np.ndarray) -> str:
