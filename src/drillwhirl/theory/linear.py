@@ -157,25 +157,13 @@ def forward_contact_onset_hz(chain: DiscChain, f_lo: float, f_hi: float, lateral
 
 
 # ----------------------------------------------------------------- transient from rest
-def transient_peak(p: ChainArrays, omega: np.ndarray, duration_s: float, offset_m: np.ndarray | None = None,
-                   samples_per_period: int = 12, decay_lengths: float = 8.0) -> np.ndarray:
-    """Largest radius [m] (B, N) of the wall-free linear response from the quiescent
-    start over ``duration_s``.
-
-    The start is at rest at ``offset_m`` (B, N) along x [m] (default 0), torsion θ = 0,
-    spinning with the drive.  The radius is sampled at ``samples_per_period`` points per
-    period of the fastest relative rotation |Im λ_k − Ω| up to the time when every free
-    term has decayed by e^{−decay_lengths} (or the dwell ends); between samples the
-    phasors turn by at most 2π/12, so the sampled maximum is within 1 − cos(π/12) = 3.4 %
-    of the true one in the worst case, and much closer near a beat maximum.
-    """
-    om = np.asarray(omega, dtype=float).reshape(-1)
+def _free_parts(p: ChainArrays, om: np.ndarray, offset_m):
+    """Steady parts and free-vibration phasors of the start from rest: Z, z_s, the
+    eigenvalues λ (B, 2N) and the position phasors a_k v_k (B, N, 2N)."""
     B, n = p.B, p.n
     Z, _ = steady_response(p, om)
     zs = static_offset(p)
     z0 = np.zeros((B, n), complex) if offset_m is None else np.asarray(offset_m, dtype=float).astype(complex)
-    out = np.empty((B, n))
-    # eigen-decomposition of the free chain, one per distinct chain of the batch
     Minv = 1.0 / p.Mt
     A = np.zeros((B, 2 * n, 2 * n))
     A[:, :n, n:] = np.eye(n)
@@ -184,39 +172,62 @@ def transient_peak(p: ChainArrays, omega: np.ndarray, duration_s: float, offset_
     lam, V = np.linalg.eig(A)                          # (B, 2N), (B, 2N, 2N)
     # initial condition of the free part: z_h(0) = z0 − z_s − Z, ż_h(0) = −iΩZ
     rhs = np.concatenate([z0 - zs - Z, -1j * om[:, None] * Z], axis=1)
-    coef = _solve_batched(V, rhs)                      # (B, 2N)
-    amp = V[:, :n, :] * coef[:, None, :]               # (B, N, 2N): a_k v_k (position rows)
-    sigma = np.maximum(-lam.real, 1e-9)
-    t_end = np.minimum(duration_s, decay_lengths / sigma.min(axis=1))
-    rel = np.abs(lam.imag - om[:, None]).max(axis=1) + np.abs(om)
-    dt = TWO_PI / (samples_per_period * rel)
-    for b in range(B):
-        nt = int(min(max(64, math.ceil(t_end[b] / dt[b])), 2_000_000))
-        t = np.linspace(0.0, t_end[b], nt)
-        # z e^{-iΩt} = Z + z_s e^{-iΩt} + Σ a_k v_k e^{(λ_k − iΩ)t}
-        ph = np.exp(np.outer(t, lam[b] - 1j * om[b]))   # (nt, 2N)
-        zr = Z[b][None, :] + np.outer(np.exp(-1j * om[b] * t), zs[b]) + ph @ amp[b].T
-        out[b] = np.abs(zr).max(axis=0)
-    return out
-
-
-def transient_bound(p: ChainArrays, omega: np.ndarray, offset_m: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-    """Cheap bounds (B, N) [m] on the largest radius of the start from rest: the lower
-    bound max(|z_s| + |Z|, |z₀|) (what the orbit keeps for ever, or starts at) and the
-    upper bound |z_s| + |Z| + Σ_k |a_k v_k| (all phasors aligned, no decay)."""
-    om = np.asarray(omega, dtype=float).reshape(-1)
-    B, n = p.B, p.n
-    Z, _ = steady_response(p, om)
-    zs = static_offset(p)
-    z0 = np.zeros((B, n), complex) if offset_m is None else np.asarray(offset_m, dtype=float).astype(complex)
-    Minv = 1.0 / p.Mt
-    A = np.zeros((B, 2 * n, 2 * n))
-    A[:, :n, n:] = np.eye(n)
-    A[:, n:, :n] = -Minv[:, :, None] * p.K
-    A[:, n:, n:] = -_diag(Minv * p.c)
-    lam, V = np.linalg.eig(A)
-    rhs = np.concatenate([z0 - zs - Z, -1j * om[:, None] * Z], axis=1)
     coef = _solve_batched(V, rhs)
-    amp = np.abs(V[:, :n, :] * coef[:, None, :]).sum(axis=-1)
+    return Z, zs, z0, lam, V[:, :n, :] * coef[:, None, :]
+
+
+def transient_reaches(p: ChainArrays, omega: np.ndarray, level: np.ndarray | None, duration_s: float,
+                      offset_m: np.ndarray | None = None, samples_per_period: int = 12,
+                      chunk: int = 256) -> tuple[np.ndarray, np.ndarray]:
+    """Whether the wall-free start from rest reaches the radius ``level`` (B, N) [m]
+    within ``duration_s``, decided exactly (up to the sampling) and cheaply.
+
+    In the frame of the drive the radius is |Z + z_s e^{−iΩt} + Σ_k a_k v_k e^{(λ_k − iΩ)t}|.
+    It is sampled in chunks at ``samples_per_period`` points per period of the fastest
+    relative rotation max_k |Im λ_k − Ω| (between samples the phasors turn by ≤ 2π/12,
+    so a sampled maximum is within 1 − cos(π/12) = 3.4 % of the true one in the worst
+    case); a cell is decided *yes* as soon as a sample reaches ``level`` and *no* as soon
+    as the bound |z_s| + |Z| + Σ_k |a_k v_k| e^{Re λ_k t} on everything later falls below
+    it.  ``level=None`` runs until the bound falls below the running maximum (the peak).
+    Returns (reaches (B, N) bool, largest sampled radius so far (B, N) [m]).
+    """
+    om = np.asarray(omega, dtype=float).reshape(-1)
+    Z, zs, z0, lam, amp = _free_parts(p, om, offset_m)
+    B, n = p.B, p.n
+    peak_mode = level is None       # run until nothing later can exceed the running maximum
+    level = np.full((B, n), np.inf) if peak_mode else np.broadcast_to(np.asarray(level, dtype=float), (B, n))
     steady = np.abs(zs) + np.abs(Z)
-    return np.maximum(steady, np.abs(z0)), steady + amp
+    amp_abs = np.abs(amp)                              # (B, N, 2N)
+    running = np.abs(z0 + 0.0)
+    yes = (running >= level) | (steady >= level)
+    no = ~yes & (steady + amp_abs.sum(axis=-1) < (running if peak_mode else level))
+    rel = np.abs(lam.imag - om[:, None]).max(axis=1) + np.abs(om) + 1e-12
+    dt = 2.0 * math.pi / (samples_per_period * rel)   # (B,)
+    t0 = np.zeros(B)
+    j = np.arange(chunk)
+    while True:
+        und = ~(yes | no).all(axis=1) & (t0 < duration_s)
+        b = np.flatnonzero(und)
+        if b.size == 0:
+            break
+        t = np.minimum(t0[b, None] + dt[b, None] * j[None, :], duration_s)           # (b, J)
+        ph = np.exp((lam[b][:, None, :] - 1j * om[b][:, None, None]) * t[:, :, None])  # (b, J, 2N)
+        zr = Z[b][:, None, :] + np.exp(-1j * om[b][:, None] * t)[:, :, None] * zs[b][:, None, :] \
+            + np.einsum("bjk,bik->bji", ph, amp[b])
+        running[b] = np.maximum(running[b], np.abs(zr).max(axis=1))
+        t_next = t[:, -1]
+        bound = steady[b] + np.einsum("bik,bk->bi", amp_abs[b], np.exp(lam[b].real[:, :] * t_next[:, None]))
+        yes[b] |= running[b] >= level[b]
+        no[b] |= ~yes[b] & (bound < (running[b] if peak_mode else level[b]))
+        t0[b] = t_next + dt[b]
+        done_time = t0[b] >= duration_s
+        no[b[done_time]] |= ~yes[b[done_time]]
+    return yes, running
+
+
+def transient_peak(p: ChainArrays, omega: np.ndarray, duration_s: float, offset_m: np.ndarray | None = None,
+                   samples_per_period: int = 12) -> np.ndarray:
+    """Largest sampled radius [m] (B, N) of the wall-free start from rest over
+    ``duration_s`` (see :func:`transient_reaches`, asked for an unreachable level)."""
+    _, peak = transient_reaches(p, omega, None, duration_s, offset_m, samples_per_period)
+    return peak

@@ -26,7 +26,11 @@ F_n = (M̃ω² − k)ρ (the wall supplies the centripetal force the shaft does 
 4. **no lift-off under the unbalance**: seen from the ω-frame the unbalance is a force
    μΩ² at the rate ν = Ω − ω (and a constant lateral force one at −ω); its first-order
    response q₁ = Re(Q e^{iνt}), (iν − A) Q = G, modulates the normal force by
-   |∂F_n/∂q · Q|, which must stay below F_n.
+   |∂F_n/∂q · Q|, which must stay below F_n.  The test is applied where the first-order
+   response is self-consistent, i.e. its slip oscillation |∂V/∂q · Q| stays within the
+   linear range V_0 of the tanh law; beyond it friction saturates and detunes the
+   rolling-torsion resonance (torsion with the inertia J̃ + M̃R² of a rolling disc) that
+   amplified the forcing, and the point is flagged ``saturated`` instead.
 
 The branch is parametrised by the whirl rate |ω| (from fast to slow) with Ω as an
 unknown, which passes the fold of Ω without a turning point; one branch per *family*
@@ -89,16 +93,83 @@ def _state(p: ChainArrays, U: np.ndarray, ref: int) -> np.ndarray:
 
 
 def _residual(p0: ChainArrays, U, omega_w, contact, ref):
+    """M̃ ẅ of the state at rest in the ω-frame, from the general equations (a check)."""
     q = _state(p0, U, ref)
     dq = rotating_rhs(p0, q, omega_w, U[:, -1], 0.0, contact)
     n = p0.n
     return np.concatenate([dq[:, 3 * n:4 * n], dq[:, 4 * n:5 * n]], axis=1) * np.concatenate([p0.Mt, p0.Mt], axis=1)
 
 
-def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, fam: Family, max_iter: int = 40,
+def residual_and_jacobian(p0: ChainArrays, U: np.ndarray, omega_w: np.ndarray, contact: np.ndarray, ref: int):
+    """Residual R (B, 2N) [N] of the rolling equilibrium and its exact Jacobian (B, 2N, 2N).
+
+    With w = x + i y the disc positions in the ω-frame (ẇ = 0, so ρ̇ = 0 and
+    V = ΩR + ωρ), R = (M̃ω² − K − iωC) w − F_n n̂ + F_t t̂ per disc (real and imaginary
+    parts stacked), F_n = k_s(ρ − δ), F_t = −μ_d tanh(V/V_0) F_n.  The unknowns are
+    U = [x (N), y without the reference disc (N − 1), Ω]; derivatives:
+    ∂F_n/∂w = k_s n̂, ∂V/∂w = ω n̂, ∂n̂/∂w = (I − n̂n̂ᵀ)/ρ, ∂t̂/∂w = J(I − n̂n̂ᵀ)/ρ,
+    ∂F_t/∂w = −μ_d (T' ω F_n + T k_s) n̂, ∂F_t/∂Ω = −μ_d T' R F_n (T = tanh, T' its
+    derivative in V).  Checked against the general equations in the tests."""
+    B, n = p0.B, p0.n
+    x = U[:, :n]
+    y = np.insert(U[:, n:2 * n - 1], ref, 0.0, axis=1)
+    om_d = U[:, -1:]
+    om = omega_w[:, None]
+    Kx = np.einsum("bij,bj->bi", p0.K, x)
+    Ky = np.einsum("bij,bj->bi", p0.K, y)
+    m2 = p0.Mt * om ** 2
+    # (M̃ω² − K − iωC) w  → real: m2 x − K x + ω c y ; imag: m2 y − K y − ω c x
+    rx = m2 * x - Kx + om * p0.c * y
+    ry = m2 * y - Ky - om * p0.c * x
+    rho = np.hypot(x, y)
+    safe = np.where(rho > 0, rho, 1.0)
+    nx, ny = x / safe, y / safe
+    on = np.asarray(contact, dtype=bool) & p0.wall[:, None]
+    ks = p0.ks[:, None]
+    mud, V0 = p0.mud[:, None], p0.V0[:, None]
+    fn = np.where(on, ks * (rho - p0.delta), 0.0)
+    V = om_d * p0.R + om * rho
+    T = np.tanh(V / V0)
+    Tp = (1.0 - T ** 2) / V0
+    ft = -mud * T * fn
+    rx = rx - fn * nx - ft * ny
+    ry = ry - fn * ny + ft * nx
+    R = np.concatenate([rx, ry], axis=1)
+    # Jacobian with respect to (x, y) of all discs, then columns reduced to the unknowns
+    J = np.zeros((B, 2 * n, 2 * n + 1))
+    eye = np.arange(n)
+    Mlin = m2[:, :, None] * np.eye(n)[None] - p0.K
+    J[:, :n, :n] = Mlin
+    J[:, n:, n:2 * n] = Mlin
+    J[:, eye, n + eye] += om * p0.c
+    J[:, n + eye, eye] -= om * p0.c
+    # local wall terms (2×2 per contact disc)
+    P11, P12, P22 = (1 - nx * nx) / safe, -nx * ny / safe, (1 - ny * ny) / safe
+    dfn_x, dfn_y = ks * nx, ks * ny
+    dft_x = -mud * (Tp * om * fn + T * ks) * nx
+    dft_y = -mud * (Tp * om * fn + T * ks) * ny
+    # g = -fn n + ft t, t = (-ny, nx); dn/dw = P, dt/dw = [[-P21, -P22], [P11, P12]]
+    gxx = -dfn_x * nx - fn * P11 - dft_x * ny - ft * P12
+    gxy = -dfn_y * nx - fn * P12 - dft_y * ny - ft * P22
+    gyx = -dfn_x * ny - fn * P12 + dft_x * nx + ft * P11
+    gyy = -dfn_y * ny - fn * P22 + dft_y * nx + ft * P12
+    z = lambda a: np.where(on, a, 0.0)
+    J[:, eye, eye] += z(gxx)
+    J[:, eye, n + eye] += z(gxy)
+    J[:, n + eye, eye] += z(gyx)
+    J[:, n + eye, n + eye] += z(gyy)
+    dft_om = -mud * Tp * p0.R * fn
+    J[:, :n, 2 * n] = z(-dft_om * ny)
+    J[:, n:, 2 * n] = z(dft_om * nx)
+    cols = [j for j in range(2 * n + 1) if j != n + ref]
+    return R, J[:, :, cols]
+
+
+def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, fam: Family, max_iter: int = 30,
                  tol: float = 1e-11) -> tuple[np.ndarray, np.ndarray]:
-    """Newton's method for the rolling equilibrium at whirl rates ``omega_w`` (B,) [rad/s]
-    from the guess ``U0`` (B, 2N).  ``p0`` must carry no unbalance and no lateral force.
+    """Newton's method (exact Jacobian) for the rolling equilibrium at whirl rates
+    ``omega_w`` (B,) [rad/s] from the guess ``U0`` (B, 2N).  ``p0`` must carry no
+    unbalance and no lateral force.
 
     Returns the solution U (B, 2N) and a bool (B,) that is True where Newton converged
     (scaled step < ``tol`` and residual below 1e-9 of the centripetal force scale)."""
@@ -114,10 +185,8 @@ def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, fam: Fami
         idx = np.flatnonzero(active)
         if idx.size == 0:
             break
-        pa = p0.take(idx)
-        f = lambda u: _residual(pa, u, omega_w[idx], contact[idx], fam.ref)
-        r = f(U[idx])
-        J = jacobian(f, U[idx], sc[idx], rel_step=1e-7)
+        pa = p0.take(idx) if idx.size < p0.B else p0
+        r, J = residual_and_jacobian(pa, U[idx], omega_w[idx], contact[idx], fam.ref)
         try:
             step = np.linalg.solve(J, -r[..., None])[..., 0]
         except np.linalg.LinAlgError:
@@ -126,11 +195,11 @@ def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, fam: Fami
         big = np.abs(step / sc[idx]).max(axis=1)
         lam = np.minimum(1.0, 0.2 / np.maximum(big, 1e-300))
         U[idx] += lam[:, None] * step
-        done = (big * lam < tol) | ((big < 1e-6) & (np.abs(r).max(axis=1) < 1e-13 * fscale[idx]))
+        done = big * lam < tol
         bad = ~np.all(np.isfinite(U[idx]), axis=1)
         ok[idx[done & ~bad]] = True
         active[idx[done | bad]] = False
-    res = np.abs(_residual(p0, U, omega_w, contact, fam.ref)).max(axis=1)
+    res = np.abs(residual_and_jacobian(p0, U, omega_w, contact, fam.ref)[0]).max(axis=1)
     ok &= res < 1e-9 * fscale
     return U, ok
 
@@ -145,7 +214,8 @@ class RollingBranch:
     ``slip`` V [m/s], ``friction_ratio`` |F_t|/(μ_d F_n), ``twist`` θ [rad],
     ``max_real_eig`` the largest real part of the Jacobian's eigenvalues without the
     symmetry zero [1/s], ``fn_modulation`` |δF_n| of the unbalance and lateral force
-    [N], ``solved`` (B, K) bool, and the ``family``."""
+    [N], ``slip_modulation`` |δV| [m/s], ``solved`` (B, K) bool, the ``family`` and
+    the chains' slip speeds ``V0`` (B,) [m/s]."""
 
     family: Family
     whirl: np.ndarray
@@ -159,20 +229,30 @@ class RollingBranch:
     twist: np.ndarray
     max_real_eig: np.ndarray
     fn_modulation: np.ndarray
+    slip_modulation: np.ndarray
     solved: np.ndarray
+    V0: np.ndarray | None = None
 
     def checks(self, stability_tol: float = 0.0) -> dict[str, np.ndarray]:
-        """The four rolling conditions (B, K) as bools: ``pressed`` (F_n ≥ 0 on every
+        """The rolling conditions (B, K) as bools: ``pressed`` (F_n ≥ 0 on every
         contact disc), ``friction`` (friction ratio < 1), ``stable`` (max real part ≤
-        ``stability_tol``), ``no_lift_off`` (F_n − |δF_n| > 0 on every contact disc)."""
+        ``stability_tol``), ``no_lift_off`` (F_n − |δF_n| > 0 on every contact disc,
+        tested where the first-order response is self-consistent) and ``saturated``
+        (the first-order slip oscillation |δV| exceeds V_0 at some contact disc: the tanh
+        law is outside its linear range, friction saturates and detunes the resonance
+        that amplified the forcing, so the first-order margin is no evidence of lift-off
+        and is not applied)."""
         c = self.family.contact
         fn = np.where(c, self.normal_force, np.inf)
+        V0 = self.V0[:, None, None] if self.V0 is not None else np.inf
         with np.errstate(invalid="ignore"):
             pressed = self.solved & np.all(fn >= 0, axis=-1)
             friction = self.solved & np.all(np.where(c, self.friction_ratio, 0.0) < 1.0, axis=-1)
             stable = self.solved & (self.max_real_eig <= stability_tol)
-            lift = self.solved & np.all(np.where(c, self.normal_force - self.fn_modulation, np.inf) > 0, axis=-1)
-        return {"pressed": pressed, "friction": friction, "stable": stable, "no_lift_off": lift}
+            sat = self.solved & np.any(np.where(c, self.slip_modulation > V0, False), axis=-1)
+            lift = self.solved & (np.all(np.where(c, self.normal_force - self.fn_modulation, np.inf) > 0, axis=-1)
+                                  | sat)
+        return {"pressed": pressed, "friction": friction, "stable": stable, "no_lift_off": lift, "saturated": sat}
 
     def admissible(self, stability_tol: float = 0.0) -> np.ndarray:
         """All four conditions (B, K)."""
@@ -239,7 +319,7 @@ def _evaluate(p: ChainArrays, fam: Family, W: np.ndarray, U: np.ndarray, solved:
     Wf = W.reshape(-1)
     sol = solved.reshape(-1)
     nan = np.full((B * K, n), np.nan)
-    out = {k: nan.copy() for k in ("radius", "phase", "fn", "ft", "slip", "ratio", "twist", "mod")}
+    out = {k: nan.copy() for k in ("radius", "phase", "fn", "ft", "slip", "ratio", "twist", "mod", "vmod")}
     maxre = np.full(B * K, np.nan)
     speed = np.where(sol, Uf[:, -1], np.nan)
     idx = np.flatnonzero(sol)
@@ -262,16 +342,17 @@ def _evaluate(p: ChainArrays, fam: Family, W: np.ndarray, U: np.ndarray, solved:
             out["ratio"][idx] = np.where(contact, np.abs(ft) / (p0.mud[:, None] * parts["fn"]), 0.0)
         out["twist"][idx] = tw
         if eig:
-            mr, mod = _stability_and_modulation(pa, p0, q, om_w, om_d, contact)
+            mr, mod, vmod = _stability_and_modulation(pa, p0, q, om_w, om_d, contact)
             maxre[idx] = mr
             out["mod"][idx] = mod
+            out["vmod"][idx] = vmod
     shape = (B, K)
     r = lambda a: a.reshape(shape + (n,))
     return RollingBranch(family=fam, whirl=np.where(solved, W, np.nan), speed=speed.reshape(shape),
                          radius=r(out["radius"]), phase=r(out["phase"]), normal_force=r(out["fn"]),
                          friction_force=r(out["ft"]), slip=r(out["slip"]), friction_ratio=r(out["ratio"]),
                          twist=r(out["twist"]), max_real_eig=maxre.reshape(shape),
-                         fn_modulation=r(out["mod"]), solved=solved)
+                         fn_modulation=r(out["mod"]), slip_modulation=r(out["vmod"]), solved=solved, V0=p.V0.copy())
 
 
 def _stability_and_modulation(pa: ChainArrays, p0: ChainArrays, q, om_w, om_d, contact):
@@ -287,10 +368,13 @@ def _stability_and_modulation(pa: ChainArrays, p0: ChainArrays, q, om_w, om_d, c
     keep[np.arange(lam.shape[0]), j0] = False
     maxre = np.where(keep, lam.real, -np.inf).max(axis=1)
     # first-order response to the unbalance (rate Ω − ω) and the lateral force (rate −ω)
-    fn_of = lambda qq: rotating_rhs(p0, qq, om_w, om_d, 0.0, contact, parts=True)[1]["fn"]
-    Jfn = jacobian(fn_of, q, sc)                                  # (B, N, 6N)
+    def fn_v(qq):
+        pt = rotating_rhs(p0, qq, om_w, om_d, 0.0, contact, parts=True)[1]
+        return np.concatenate([pt["fn"], pt["vrel"]], axis=1)
+    Jfv = jacobian(fn_v, q, sc)                                   # (B, 2N, 6N)
     base = f(q)
     mod = np.zeros((q.shape[0], n))
+    vmod = np.zeros((q.shape[0], n))
     eye = np.eye(6 * n)
     for kind, rate in (("unbalance", om_d - om_w), ("lateral", -om_w)):
         if kind == "unbalance":
@@ -303,5 +387,7 @@ def _stability_and_modulation(pa: ChainArrays, p0: ChainArrays, q, om_w, om_d, c
             pk = pa.without_unbalance()
         G = first_harmonic(lambda t: rotating_rhs(pk, q, om_w, om_d, t, contact) - base, rate)
         Q = np.linalg.solve(1j * rate[:, None, None] * eye - A, G[..., None])[..., 0]
-        mod += np.abs(np.einsum("bij,bj->bi", Jfn, Q))
-    return maxre, mod
+        d = np.abs(np.einsum("bij,bj->bi", Jfv, Q))
+        mod += d[:, :n]
+        vmod += d[:, n:]
+    return maxre, mod, vmod
