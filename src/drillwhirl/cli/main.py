@@ -43,7 +43,7 @@ def _register() -> None:
     for mod in (core, beam, plot):
         for cmd in mod.COMMANDS:
             main.add_command(cmd)
-    for name in ("reduce", "map", "reproduce"):  # later layers register here when present
+    for name in ("reduce", "map", "reproduce", "predict"):  # later layers register here when present
         try:
             mod = __import__(f"drillwhirl.cli.{name}", fromlist=["COMMANDS"])
         except ModuleNotFoundError:

@@ -103,14 +103,15 @@ def branches(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_point
                 continue
             ch = br.checks()
             sel = lambda a: a[0][ok]
+            on = sel(br.contact)
             add(f"backward_rolling_mode{fam.mode}", {
                 "speed_hz": sel(br.speed) / TWO_PI, "whirl_hz": sel(br.whirl) / TWO_PI,
                 "amplitude_m": sel(br.radius), "phase_rad": sel(br.phase),
-                "normal_force_n": np.where(fam.contact, sel(br.normal_force), 0.0),
-                "friction_force_n": np.where(fam.contact, sel(br.friction_force), 0.0),
-                "slip_m_per_s": np.where(fam.contact, sel(br.slip), np.nan), "twist_rad": sel(br.twist),
-                "friction_ratio": np.where(fam.contact, sel(br.friction_ratio), np.nan),
-                "normal_force_modulation_n": np.where(fam.contact, sel(br.fn_modulation), 0.0),
+                "normal_force_n": np.where(on, sel(br.normal_force), 0.0),
+                "friction_force_n": np.where(on, sel(br.friction_force), 0.0),
+                "slip_m_per_s": np.where(on, sel(br.slip), np.nan), "twist_rad": sel(br.twist),
+                "friction_ratio": np.where(on, sel(br.friction_ratio), np.nan),
+                "normal_force_modulation_n": np.where(on, sel(br.fn_modulation), 0.0),
                 "max_real_eig_per_s": sel(br.max_real_eig)},
                 exists=sel(ch["pressed"]) & sel(ch["friction"]) & sel(ch["no_lift_off"]), stable=sel(ch["stable"]))
     cat = {k: np.concatenate([r[k] for r in rows]) for k in rows[0]}
