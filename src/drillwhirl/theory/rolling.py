@@ -181,8 +181,9 @@ def _solve_active(p0: ChainArrays, W: np.ndarray, guess: np.ndarray, contact: np
 def rolling_branch(p: ChainArrays, fam: Family, rates: np.ndarray, eig: bool = True) -> RollingBranch:
     """Continue the rolling branch of ``fam`` over the whirl rates |ω| ``rates`` (B, K),
     from the first (fastest; guess: ideal rolling) to the last, each solution (with a
-    secant predictor) the guess of the next.  Where Newton fails the guess falls back to
-    ideal rolling at that rate; a chain stops after 8 failed points in a row."""
+    secant predictor) the guess of the next.  Until a chain's branch is found every point
+    starts from ideal rolling; where a found branch is lost the point is retried once from
+    ideal rolling, and the chain stops after 3 failed points in a row."""
     B, n = p.B, p.n
     K = rates.shape[1]
     p0 = p.without_unbalance().without_lateral_force()
@@ -196,8 +197,9 @@ def rolling_branch(p: ChainArrays, fam: Family, rates: np.ndarray, eig: bool = T
     have = np.zeros(B, dtype=bool)
     contact = base.copy()
     fails = np.zeros(B, dtype=int)
+    ever = np.zeros(B, dtype=bool)
     for k in range(K):
-        idx = np.flatnonzero(fails < 8)
+        idx = np.flatnonzero(~ever | (fails < 3))
         if idx.size == 0:
             break
         g = np.where(have[idx, None], prev[idx], ideal_guess(p0.take(idx), fam.sign, base[idx], rates[idx, k]))
@@ -206,11 +208,11 @@ def rolling_branch(p: ChainArrays, fam: Family, rates: np.ndarray, eig: bool = T
             dw = (W[idx, k] - W[idx, k - 1]) / np.where(W[idx, k - 1] != W[idx, k - 2], W[idx, k - 1] - W[idx, k - 2], 1.0)
             g = np.where(two[:, None], prev[idx] + dw[:, None] * (prev[idx] - prev2[idx]), g)
         Uk, ok, ck = _solve_active(p0.take(idx), W[idx, k], g, contact[idx], fam.ref)
-        if not ok.all():                          # retry from ideal rolling with the family's set
-            bad = np.flatnonzero(~ok)
-            gi = ideal_guess(p0.take(idx[bad]), fam.sign, base[idx[bad]], rates[idx[bad], k])
-            U2, ok2, c2 = _solve_active(p0.take(idx[bad]), W[idx[bad], k], gi, base[idx[bad]], fam.ref)
-            Uk[bad], ok[bad], ck[bad] = U2, ok2, c2
+        retry = np.flatnonzero(~ok & have[idx])    # a lost branch: try ideal rolling once
+        if retry.size:
+            gi = ideal_guess(p0.take(idx[retry]), fam.sign, base[idx[retry]], rates[idx[retry], k])
+            U2, ok2, c2 = _solve_active(p0.take(idx[retry]), W[idx[retry], k], gi, base[idx[retry]], fam.ref)
+            Uk[retry], ok[retry], ck[retry] = U2, ok2, c2
         U[idx, k], C[idx, k], solved[idx, k] = Uk, ck, ok
         prev2 = np.where(have[:, None], prev, np.nan)
         good = idx[ok]
@@ -218,6 +220,7 @@ def rolling_branch(p: ChainArrays, fam: Family, rates: np.ndarray, eig: bool = T
         contact[good] = ck[ok]
         have[:] = False
         have[good] = True
+        ever[good] = True
         fails[good] = 0
         fails[idx[~ok]] += 1
     return _evaluate(p, fam, W, U, C, solved, eig)

@@ -37,7 +37,7 @@ def _residual(p0: ChainArrays, U, omega_w, contact, ref):
 
 
 def residual_and_jacobian(p0: ChainArrays, U: np.ndarray, omega_w: np.ndarray, contact: np.ndarray, ref: int,
-                          full: bool = False):
+                          full: bool = False, jac: bool = True):
     """Residual R (B, 2N) [N] of the rolling equilibrium and its exact Jacobian (B, 2N, 2N).
 
     With w = x + i y the disc positions in the ω-frame (ẇ = 0, so ρ̇ = 0 and
@@ -47,7 +47,8 @@ def residual_and_jacobian(p0: ChainArrays, U: np.ndarray, omega_w: np.ndarray, c
     ∂F_n/∂w = k_s n̂, ∂V/∂w = ω n̂, ∂n̂/∂w = (I − n̂n̂ᵀ)/ρ, ∂t̂/∂w = J(I − n̂n̂ᵀ)/ρ,
     ∂F_t/∂w = −μ_d (T' ω F_n + T k_s) n̂, ∂F_t/∂Ω = −μ_d T' R F_n (T = tanh, T' its
     derivative in V).  Checked against the general equations in the tests.  With
-    ``full`` the Jacobian has the 2N+1 columns (x, y of every disc, Ω)."""
+    ``full`` the Jacobian has the 2N+1 columns (x, y of every disc, Ω); with ``jac=False``
+    only the residual is computed (None for the Jacobian)."""
     B, n = p0.B, p0.n
     x = U[:, :n]
     y = np.insert(U[:, n:2 * n - 1], ref, 0.0, axis=1)
@@ -73,6 +74,8 @@ def residual_and_jacobian(p0: ChainArrays, U: np.ndarray, omega_w: np.ndarray, c
     rx = rx - fn * nx - ft * ny
     ry = ry - fn * ny + ft * nx
     R = np.concatenate([rx, ry], axis=1)
+    if not jac:
+        return R, None
     # Jacobian with respect to (x, y) of all discs, then columns reduced to the unknowns
     J = np.zeros((B, 2 * n, 2 * n + 1))
     eye = np.arange(n)
@@ -155,7 +158,7 @@ def _polar_system(p0, V, omega_w, contact, ref):
 
 
 def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, contact: np.ndarray, ref: int,
-                 max_iter: int = 40, tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
+                 max_iter: int = 30, tol: float = 1e-10) -> tuple[np.ndarray, np.ndarray]:
     """Damped Newton (exact Jacobian, polar unknowns) for the rolling equilibrium at the
     whirl rates ``omega_w`` (B,) [rad/s] from the guess ``U0`` (B, 2N), with the discs
     ``contact`` (B, N) on the wall.  ``p0`` must carry no unbalance and no lateral force.
@@ -189,7 +192,7 @@ def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, contact: 
         trial = V[idx] + lam[:, None] * step
         for _ls in range(12):
             Ut, _ = _to_cart(pa, trial, ci, ref)
-            rt = np.linalg.norm(residual_and_jacobian(pa, Ut, wi, ci, ref)[0] / fscale[idx, None], axis=1)
+            rt = np.linalg.norm(residual_and_jacobian(pa, Ut, wi, ci, ref, jac=False)[0] / fscale[idx, None], axis=1)
             worse = ~(rt <= (1.0 - 1e-4 * lam) * r0) & (r0 > 1e-12)
             if not worse.any():
                 break
@@ -201,6 +204,6 @@ def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, contact: 
         ok[idx[done & ~bad]] = True
         active[idx[done | bad]] = False
     U, _ = _to_cart(p0, V, contact, ref)
-    res = np.abs(residual_and_jacobian(p0, U, omega_w, contact, ref)[0]).max(axis=1)
+    res = np.abs(residual_and_jacobian(p0, U, omega_w, contact, ref, jac=False)[0]).max(axis=1)
     ok &= np.all(np.isfinite(U), axis=1) & (res < 1e-9 * fscale)
     return U, ok

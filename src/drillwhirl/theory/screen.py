@@ -83,7 +83,7 @@ class ScreenCriteria:
     rolling_whirl_tolerance: float = ROLLING_WHIRL_TOLERANCE
     dwell_s: float = 1000.0
     initial_offset_fraction: float = 0.01
-    whirl_points: int = 200
+    whirl_points: int = 160
     stability_tol: float = 0.0
 
     def __post_init__(self):
@@ -296,12 +296,15 @@ def predict_map(chains: Sequence[DiscChain], speeds_hz, initial: str = "quiescen
 def agreement(simulated: np.ndarray, predicted: np.ndarray, merge_backward: bool = True) -> dict:
     """Compare two regime grids (speed, parameter) cell by cell.
 
-    A disagreeing cell is **on a boundary** when a neighbour one grid step away (±1 in
-    speed or parameter) has the predicted code equal to the simulated code of the cell:
-    the predicted boundary is displaced by at most one step.  With ``merge_backward``
-    rolling (3) and slipping (4) count as one regime (backward whirl, the map's ``safe``
-    distinction).  Returns cells, agree, agree_fraction, off_boundary and the list of
-    disagreements (i, j, simulated, predicted, on_boundary)."""
+    A disagreeing cell c is **on a boundary** when a one-step shift of either map
+    reconciles it: a neighbour one grid step away (±1 in speed or parameter) has the
+    predicted code equal to the simulated code of c, or the simulated code equal to the
+    predicted code of c (the two maps put the boundary between the same two regimes at
+    most one step apart).  The stricter count ``off_predicted_boundary`` uses the first
+    condition only.  With ``merge_backward`` rolling (3) and slipping (4) count as one
+    regime (backward whirl, the map's ``safe`` distinction).  Returns cells, agree,
+    agree_fraction, off_boundary, off_predicted_boundary and the disagreements
+    (i, j, simulated, predicted, on_boundary, on_predicted_boundary)."""
     s = np.asarray(simulated, dtype=np.int64).copy()
     q = np.asarray(predicted, dtype=np.int64).copy()
     if s.shape != q.shape or s.ndim != 2:
@@ -313,8 +316,11 @@ def agreement(simulated: np.ndarray, predicted: np.ndarray, merge_backward: bool
     I, J = s.shape
     for i, j in zip(*np.nonzero(s != q)):
         nb = [(i + di, j + dj) for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)) if 0 <= i + di < I and 0 <= j + dj < J]
-        on = any(q[a, b] == s[i, j] for a, b in nb)
-        rows.append({"i": int(i), "j": int(j), "simulated": int(s[i, j]), "predicted": int(q[i, j]), "on_boundary": on})
+        strict = any(q[a, b] == s[i, j] for a, b in nb)
+        either = strict or any(s[a, b] == q[i, j] for a, b in nb)
+        rows.append({"i": int(i), "j": int(j), "simulated": int(s[i, j]), "predicted": int(q[i, j]),
+                     "on_boundary": either, "on_predicted_boundary": strict})
     agree = int(np.sum(s == q))
     return {"cells": int(s.size), "agree": agree, "agree_fraction": agree / s.size,
-            "off_boundary": int(sum(not r["on_boundary"] for r in rows)), "disagreements": rows}
+            "off_boundary": int(sum(not r["on_boundary"] for r in rows)),
+            "off_predicted_boundary": int(sum(not r["on_predicted_boundary"] for r in rows)), "disagreements": rows}

@@ -1,0 +1,79 @@
+"""Predict-only map speed against simulated map cells (issue 13).
+
+    python benchmarks/bench_predict.py [--speeds 100] [--values 100] [--sim-cells 4] [--repeats 3]
+
+Times :func:`drillwhirl.theory.predict_map` on a speeds × unbalance grid of the two-disc
+preset (0.03-0.33 Hz × ×0.25-×2.5, from rest and started rolling; best of ``--repeats``
+after one warm-up), and a few simulated map cells of the same grid in the same process
+(1000 s each, the map's default dwell, through :func:`drillwhirl.map.cells.run_cell`;
+kernels warmed up first), and prints both rates and their ratio.
+
+Criterion (written): the predicted 100 × 100 map (10⁴ cells) must take ≤ 5 s for each
+start; the script exits 1 if it does not.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+import numpy as np
+
+TARGET_S = 5.0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--speeds", type=int, default=100)
+    ap.add_argument("--values", type=int, default=100)
+    ap.add_argument("--sim-cells", type=int, default=4)
+    ap.add_argument("--repeats", type=int, default=3)
+    a = ap.parse_args(argv)
+
+    from drillwhirl.case import load_case
+    from drillwhirl.map.params import get_parameter
+    from drillwhirl.map.run import MapSpec, build_tasks
+    from drillwhirl.map.cells import run_cell
+    from drillwhirl.theory import predict_map
+
+    case = load_case("paper-two-disc")
+    p = get_parameter("unbalance")
+    values = np.linspace(0.25, 2.5, a.values)
+    speeds = np.linspace(0.03, 0.33, a.speeds)
+    chains = [p.apply(case.chain, float(v)) for v in values]
+    cells = a.speeds * a.values
+    predict_map(chains[:2], speeds[:5], "quiescent", "unbalance", values[:2])      # imports, first calls
+    times = {}
+    for initial in ("quiescent", "backward-whirl"):
+        best = np.inf
+        for _ in range(a.repeats):
+            t0 = time.perf_counter()
+            ds = predict_map(chains, speeds, initial, "unbalance", values)
+            best = min(best, time.perf_counter() - t0)
+        times[initial] = best
+        n_bw = int(np.isin(ds["predicted_worst_regime"].values, (3, 4)).sum())
+        print(f"predict-only {a.speeds} x {a.values} = {cells} cells, start {initial}: {best:.2f} s "
+              f"({cells / best:,.0f} cells/s; {n_bw} cells in backward whirl)")
+    # simulated cells of the same grid, same process
+    idx = np.linspace(0, a.speeds - 1, a.sim_cells).astype(int)
+    spec = MapSpec(case=case, speeds_hz=tuple(float(speeds[i]) for i in idx), parameter="unbalance",
+                   values=(float(values[a.values // 2]),), dwell_s=1000.0)
+    tasks, *_ = build_tasks(spec)
+    run_cell(tasks[0].__class__(**{**tasks[0].__dict__, "dwell_s": 10.0}) if hasattr(tasks[0], "__dict__")
+             else tasks[0])                                                        # compile / load kernels
+    t0 = time.perf_counter()
+    for t in tasks:
+        run_cell(t)
+    sim = (time.perf_counter() - t0) / len(tasks)
+    print(f"simulated map cell (1000 s dwell), mean of {len(tasks)}: {sim:.2f} s ({1 / sim:.2f} cells/s)")
+    worst = max(times.values())
+    ratio = (cells / worst) / (1 / sim)
+    print(f"predict-only / simulated throughput: {ratio:,.0f} x")
+    ok = worst <= TARGET_S
+    print(f"criterion: predict-only {cells} cells <= {TARGET_S:.0f} s for each start: "
+          f"{'PASS' if ok else 'FAIL'} ({worst:.2f} s)")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
