@@ -50,7 +50,7 @@ VARIABLES = {  # name: (units, long_name, per disc)
 }
 
 
-def branches(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_points: int = 300) -> xr.Dataset:
+def branches(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_points: int = 200) -> xr.Dataset:
     """The steady branches of ``chain`` over the speed range of ``speeds_hz`` (see
     :func:`~drillwhirl.theory.predict.predict` for the default range), with stability.
 

@@ -118,7 +118,7 @@ def _union(iv: list[list[float]]) -> list[list[float]]:
     return out
 
 
-def predict(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_points: int = 400) -> dict:
+def predict(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_points: int = 200) -> dict:
     """Regime boundaries of ``chain`` between the lowest and highest of ``speeds_hz``.
 
     Parameters
