@@ -73,8 +73,13 @@ def predicted_map(name: str):
 def compare(sim, pred, param: str) -> dict:
     from drillwhirl.theory.screen import agreement
 
-    return agreement(sim["worst_regime"].transpose("speed", param).values,
-                     pred["predicted_regime"].transpose("speed", param).values)
+    s = sim["worst_regime"].transpose("speed", param).values
+    q = pred["predicted_worst_regime"].transpose("speed", param).values
+    out = agreement(s, q)
+    out["exact_codes"] = {k: v for k, v in agreement(s, q, merge_backward=False).items() if k != "disagreements"}
+    out["table"] = {"speeds_hz": sim["speed"].values.tolist(), "values": sim[param].values.tolist(),
+                    "simulated": s.tolist(), "predicted": q.tolist()}
+    return out
 
 
 def drop_scan(v0: float, out: str) -> dict:
@@ -160,7 +165,9 @@ def main(argv=None) -> int:
         c["simulate_wall_s"] = float(sim.attrs.get("study_wall_s", float("nan")))
         report[name] = c
         print(f"{name}: agreement {c['agree_fraction']:.3f} ({c['agree']}/{c['cells']}), "
-              f"off-boundary disagreements {c['off_boundary']}, predicted in {tp:.2f} s", flush=True)
+              f"off-boundary disagreements {c['off_boundary']} (strict: {c['off_predicted_boundary']}), "
+              f"exact codes {c['exact_codes']['agree']}/{c['cells']}; predicted in {tp:.2f} s, "
+              f"simulated in {c['simulate_wall_s']:.0f} s", flush=True)
     if "onset" in todo:
         report["onset"] = onset_runup(a.out)
         print("onset", {k: v for k, v in report["onset"].items() if k.endswith("_hz")}, flush=True)

@@ -149,3 +149,16 @@ def test_mode2_excitation_ends_in_in_phase_rolling(paper_chain):
     assert fam2["backward_whirl_hz"] == []
     assert r["jump_hz"] == pytest.approx(r["forward_contact_onset_hz"][0])
     assert r["drop_hz"] == pytest.approx(r["families"][0]["lowest_hz"])
+
+
+def test_coulomb_limit_of_the_drop(paper_chain):
+    """As V_0 → 0 the tanh law becomes Coulomb's and the drop tends to the closed form of
+    the symmetric chain, μ_d (M̃ω² − k) = |ω| c at |ω| = (R/δ)Ω:
+    |ω| = [c + √(c² + 4μ_d²M̃k)]/(2μ_d M̃).  At V_0 = 1e-5 m/s the rolling slip
+    V ~ V_0 artanh(·) shifts it by O(V_0/(δ|ω|)) ≈ 1 %."""
+    Mt, c, mu = paper_chain.lateral_mass[0], paper_chain.lateral_damping[0], paper_chain.contact.friction
+    k = paper_chain.lateral_stiffness[0].sum()
+    w = (c + math.sqrt(c * c + 4 * mu * mu * Mt * k)) / (2 * mu * Mt)
+    coulomb = w * paper_chain.clearance[0] / paper_chain.radius[0] / TWO_PI
+    drop = predict(paper_chain.with_contact(slip_velocity=1e-5), speeds_hz=(0.01, 0.2))["drop_hz"]
+    assert coulomb < drop < 1.02 * coulomb

@@ -22,7 +22,8 @@ F_n = (M̃ω² − k)ρ (the wall supplies the centripetal force the shaft does 
    recovers Coulomb's μ_d(M̃ω² − k) = |ω| c);
 3. **stability** of the equilibrium of the ω-frame: every eigenvalue of the 6N×6N
    Jacobian (lateral, torsion, with the frozen contact mode) in the left half-plane,
-   except the zero eigenvalue of the rotational symmetry;
+   except the zero eigenvalue of the rotational symmetry, which is deflated exactly
+   (:mod:`drillwhirl.theory.perturbation`);
 4. **no lift-off under the unbalance**: seen from the ω-frame the unbalance is a force
    μΩ² at the rate ν = Ω − ω (and a constant lateral force one at −ω); its first-order
    response q₁ = Re(Q e^{iνt}), (iν − A) Q = G, modulates the normal force by
@@ -34,7 +35,11 @@ F_n = (M̃ω² − k)ρ (the wall supplies the centripetal force the shaft does 
 
 The branch is parametrised by the whirl rate |ω| (from fast to slow) with Ω as an
 unknown, which passes the fold of Ω without a turning point; one branch per *family*
-(the sign pattern of a lateral mode shape: which discs whirl on the same side).
+(the sign pattern of a lateral mode shape: which discs whirl on the same side).  The
+discs on the wall form an active set: a disc the chain would have to pull (F_n < 0)
+leaves the wall and follows the chain freely, a free disc outside its clearance is put
+back (:func:`_solve_active`).  The steady equations are solved by
+:mod:`drillwhirl.theory.rolling_solve`.
 """
 from __future__ import annotations
 
