@@ -162,3 +162,23 @@ def test_coulomb_limit_of_the_drop(paper_chain):
     coulomb = w * paper_chain.clearance[0] / paper_chain.radius[0] / TWO_PI
     drop = predict(paper_chain.with_contact(slip_velocity=1e-5), speeds_hz=(0.01, 0.2))["drop_hz"]
     assert coulomb < drop < 1.02 * coulomb
+
+
+def test_lateral_force_lifts_the_rolling_disc_before_the_static_bound(paper_chain):
+    """A constant lateral force W (a weight component) turns once per whirl in the whirl
+    frame.  A small one leaves the rolling state admissible; the first-order response to
+    it lifts the disc off the wall at a W below the static bound W = F_n (the mean wall
+    force), as PHYSICS.md warns — 'the whirling orbit, pushed once per whirl by the weight,
+    can lose the wall well before the mean normal force reaches zero'."""
+    from drillwhirl.theory.screen import in_phase_family
+
+    fam = in_phase_family(2)
+    rate = np.array([[TWO_PI * 0.3 * 5]])
+    fn0 = rolling_branch(stack(paper_chain), fam, rate).normal_force[0, 0].min()
+    ok = {}
+    for frac in (0.02, 1.0):
+        W = frac * fn0
+        br = rolling_branch(stack(paper_chain, np.array([[W, 0.0], [W, 0.0]])), fam, rate)
+        np.testing.assert_allclose(br.normal_force[0, 0], fn0, rtol=1e-9)     # the mean state is unchanged
+        ok[frac] = bool(br.checks()["no_lift_off"][0, 0])
+    assert ok == {0.02: True, 1.0: False}

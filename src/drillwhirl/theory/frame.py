@@ -45,7 +45,7 @@ def _col(a, B):
 
 
 def rotating_rhs(p: ChainArrays, q: np.ndarray, frame_rate, drive_rate, t=0.0, contact=None,
-                 parts: bool = False):
+                 parts: bool = False, friction_level=None):
     """dq/dt in the frame rotating at ``frame_rate`` [rad/s] (see the module docstring).
 
     Parameters
@@ -63,6 +63,10 @@ def rotating_rhs(p: ChainArrays, q: np.ndarray, frame_rate, drive_rate, t=0.0, c
     parts : bool
         Also return a dict with ``fn``, ``ft`` [N], ``vrel`` [m/s], ``rho`` [m] and
         ``spin`` [rad/s], each (B, N).
+    friction_level : ndarray (B, N), optional
+        Replace tanh(V_rel/V_0) by this fixed value (saturated Coulomb friction,
+        F_t = −μ_d · level · F_n, with no dependence on the slip): the large-amplitude
+        (describing-function) limit of the tanh law used for forced responses.
 
     Returns
     -------
@@ -96,7 +100,8 @@ def rotating_rhs(p: ChainArrays, q: np.ndarray, frame_rate, drive_rate, t=0.0, c
     ks, cs = p.ks[:, None], p.cs[:, None]
     fn = np.where(contact, ks * (rho - p.delta) + cs * rhod, 0.0)
     vrel = spin * p.R + nx * vy - ny * vx
-    ft = -p.mud[:, None] * np.tanh(vrel / p.V0[:, None]) * fn
+    level = np.tanh(vrel / p.V0[:, None]) if friction_level is None else friction_level
+    ft = -p.mud[:, None] * level * fn
     fx = fx - fn * nx - ft * ny
     fy = fy - fn * ny + ft * nx
     tq = tq + p.R * ft

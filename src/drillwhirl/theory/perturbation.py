@@ -13,7 +13,11 @@ unbalance, seen at the rate ν = Ω − ω, and a constant lateral force, at ν 
   Gershgorin radius keeps it out of the way, exactly, even at a fold where a second
   eigenvalue crosses zero.
 * **Forced response**: Q = (iν − A)⁻¹ G, and the amplitudes of the normal force and the
-  slip it causes, |∂F_n/∂q · Q| and |∂V/∂q · Q| [N, m/s].
+  slip it causes, |∂F_n/∂q · Q| and |∂V/∂q · Q| [N, m/s].  When the slip swing exceeds
+  V_0 the tanh law is out of its linear range; the response is then taken with
+  saturated friction (the describing-function limit: the friction force keeps its
+  steady level and loses its slope in V), which removes the friction's rolling
+  constraint and with it the rolling-torsion resonance it creates.
 """
 from __future__ import annotations
 
@@ -46,6 +50,11 @@ def stability_and_modulation(pa: ChainArrays, p0: ChainArrays, q, om_w, om_d, co
         |∂F_n/∂q·Q| and |∂V_rel/∂q·Q| summed over the unbalance (rate Ω − ω) and the
         lateral force (rate −ω), with (iν − A) Q = G the first-order response to the
         first harmonic G of the forcing (DFT of f(t; μ, F) − f(t; 0, 0) over a period).
+    saturated : (B,) bool
+        Where the slip swing of that response exceeds V_0 at a disc on the wall; there
+        the response is recomputed with saturated friction (tanh frozen at its steady
+        value, no slope in V: the large-amplitude limit of the tanh law) and the
+        modulations above are that response's.
     """
     n = p0.n
     sc = state_scale(p0, om_w)
@@ -65,23 +74,55 @@ def stability_and_modulation(pa: ChainArrays, p0: ChainArrays, q, om_w, om_d, co
     shift = 1.0 + np.abs(A).sum(axis=2).max(axis=1)          # beyond every eigenvalue (Gershgorin)
     Ad = A - shift[:, None, None] * v0[:, :, None] * v0[:, None, :] / np.einsum("bi,bi->b", v0, v0)[:, None, None]
     maxre = np.linalg.eigvals(Ad).real.max(axis=1)
-    # first-order response to the unbalance (rate Ω − ω) and the lateral force (rate −ω)
+    # first-order response to the unbalance (rate Ω − ω) and the lateral force (rate −ω),
+    # with the tanh slope (small slip swings) and with saturated friction (large ones)
     base = f(q)
-    mod = np.zeros((q.shape[0], n))
-    vmod = np.zeros((q.shape[0], n))
-    eye = np.eye(6 * n)
+    pt0 = rotating_rhs(p0, q, om_w, om_d, 0.0, contact, parts=True)[1]
+    level = np.tanh(pt0["vrel"] / p0.V0[:, None])
+
+    def f_sat(qq):
+        dq, pt = rotating_rhs(p0, qq, om_w, om_d, 0.0, contact, parts=True, friction_level=level)
+        return np.concatenate([dq, pt["fn"], pt["vrel"]], axis=1)
+
+    forcing = []
     for kind, rate in (("unbalance", om_d - om_w), ("lateral", -om_w)):
-        if kind == "unbalance":
-            if not np.any(pa.mu):
-                continue
+        if kind == "unbalance" and np.any(pa.mu):
             pk = pa.without_lateral_force()
-        else:
-            if not np.any(pa.F):
-                continue
+        elif kind == "lateral" and np.any(pa.F):
             pk = pa.without_unbalance()
+        else:
+            continue
         G = first_harmonic(lambda t: rotating_rhs(pk, q, om_w, om_d, t, contact) - base, rate)
-        Q = np.linalg.solve(1j * rate[:, None, None] * eye - A, G[..., None])[..., 0]
-        d = np.abs(np.einsum("bij,bj->bi", Jfv, Q))
-        mod += d[:, :n]
-        vmod += d[:, n:]
-    return maxre, mod, vmod
+        forcing.append((rate, G))
+    B = q.shape[0]
+    eye = np.eye(m)
+
+    def response(Amat, Jmat):
+        fn_amp, v_amp = np.zeros((B, n)), np.zeros((B, n))
+        for rate, G in forcing:
+            Q = np.linalg.solve(1j * rate[:, None, None] * eye - Amat, G[..., None])[..., 0]
+            d = np.abs(np.einsum("bij,bj->bi", Jmat, Q))
+            fn_amp += d[:, :n]
+            v_amp += d[:, n:]
+        return fn_amp, v_amp
+
+    mod, vmod = response(A, Jfv)
+    sat = np.any(contact & (vmod > p0.V0[:, None]), axis=1)
+    if forcing and sat.any():
+        # the slip swing leaves the linear range of tanh: friction acts as saturated
+        # Coulomb friction (no slope in V), the describing-function limit
+        k = np.flatnonzero(sat)
+        sub = p0.take(k)
+        lv = level[k]
+
+        def f_sat_k(qq):
+            dq, pt = rotating_rhs(sub, qq, om_w[k], om_d[k], 0.0, contact[k], parts=True, friction_level=lv)
+            return np.concatenate([dq, pt["fn"], pt["vrel"]], axis=1)
+        Js = jacobian(f_sat_k, q[k], sc[k])
+        keep = forcing
+        forcing = [(rate[k], G[k]) for rate, G in keep]
+        B = k.size
+        ms, vs = response(Js[:, :m], Js[:, m:])
+        mod[k], vmod[k] = ms, vs
+        forcing = keep
+    return maxre, mod, vmod, sat

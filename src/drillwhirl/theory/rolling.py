@@ -27,11 +27,11 @@ F_n = (M̃ω² − k)ρ (the wall supplies the centripetal force the shaft does 
 4. **no lift-off under the unbalance**: seen from the ω-frame the unbalance is a force
    μΩ² at the rate ν = Ω − ω (and a constant lateral force one at −ω); its first-order
    response q₁ = Re(Q e^{iνt}), (iν − A) Q = G, modulates the normal force by
-   |∂F_n/∂q · Q|, which must stay below F_n.  The test is applied where the first-order
-   response is self-consistent, i.e. its slip oscillation |∂V/∂q · Q| stays within the
-   linear range V_0 of the tanh law; beyond it friction saturates and detunes the
+   |∂F_n/∂q · Q|, which must stay below F_n.  Where that response's slip swing
+   |∂V/∂q · Q| exceeds the linear range V_0 of the tanh law, it is recomputed with
+   saturated friction (no slope in V, the describing-function limit), which removes the
    rolling-torsion resonance (torsion with the inertia J̃ + M̃R² of a rolling disc) that
-   amplified the forcing, and the point is flagged ``saturated`` instead.
+   only the friction's rolling constraint creates; the point is flagged ``saturated``.
 
 The branch is parametrised by the whirl rate |ω| (from fast to slow) with Ω as an
 unknown, which passes the fold of Ω without a turning point; one branch per *family*
@@ -99,7 +99,8 @@ class RollingBranch:
     ``slip`` V [m/s], ``friction_ratio`` |F_t|/(μ_d F_n), ``twist`` θ [rad],
     ``max_real_eig`` the largest real part of the Jacobian's eigenvalues without the
     symmetry zero [1/s], ``fn_modulation`` |δF_n| of the unbalance and lateral force
-    [N], ``slip_modulation`` |δV| [m/s], ``contact`` (B, K, N) the discs on the wall
+    [N], ``slip_modulation`` |δV| [m/s], ``saturated`` (B, K) where they are those of
+    saturated friction, ``contact`` (B, K, N) the discs on the wall
     (an active set: a disc the chain would have to pull leaves the wall), ``solved``
     (B, K) bool, the ``family`` and the chains' slip speeds ``V0`` (B,) [m/s]."""
 
@@ -119,26 +120,23 @@ class RollingBranch:
     contact: np.ndarray
     solved: np.ndarray
     V0: np.ndarray
+    saturated: np.ndarray
 
     def checks(self, stability_tol: float = 0.0) -> dict[str, np.ndarray]:
         """The rolling conditions (B, K) as bools: ``pressed`` (F_n ≥ 0 on every disc on
-        the wall — the active set keeps the others inside the clearance), ``friction`` (friction ratio < 1),
-        ``stable`` (max real part ≤ ``stability_tol``), ``no_lift_off`` (F_n − |δF_n| > 0
-        on every disc on the wall, tested where the first-order response is
-        self-consistent) and ``saturated`` (the first-order slip oscillation |δV| exceeds
-        V_0 at a disc on the wall: the tanh law leaves its linear range, friction
-        saturates and detunes the resonance that amplified the forcing, so the
-        first-order margin is no evidence of lift-off and is not applied)."""
+        the wall — the active set keeps the others inside the clearance), ``friction``
+        (friction ratio < 1), ``stable`` (max real part ≤ ``stability_tol``),
+        ``no_lift_off`` (F_n − |δF_n| > 0 on every disc on the wall), and, for
+        information, ``saturated`` (the first-order slip swing exceeded V_0, so |δF_n| is
+        the response with saturated friction, see :mod:`drillwhirl.theory.perturbation`)."""
         c = self.contact
-        V0 = self.V0[:, None, None]
         with np.errstate(invalid="ignore"):
             pressed = self.solved & np.all(np.where(c, self.normal_force >= 0, True), axis=-1) & c.any(axis=-1)
             friction = self.solved & np.all(np.where(c, self.friction_ratio, 0.0) < 1.0, axis=-1)
             stable = self.solved & (self.max_real_eig <= stability_tol)
-            sat = self.solved & np.any(c & (self.slip_modulation > V0), axis=-1)
-            lift = self.solved & (np.all(np.where(c, self.normal_force - self.fn_modulation, np.inf) > 0, axis=-1)
-                                  | sat)
-        return {"pressed": pressed, "friction": friction, "stable": stable, "no_lift_off": lift, "saturated": sat}
+            lift = self.solved & np.all(np.where(c, self.normal_force - self.fn_modulation, np.inf) > 0, axis=-1)
+        return {"pressed": pressed, "friction": friction, "stable": stable, "no_lift_off": lift,
+                "saturated": self.solved & self.saturated}
 
     def admissible(self, stability_tol: float = 0.0) -> np.ndarray:
         """All four conditions (B, K)."""
@@ -244,6 +242,7 @@ def _evaluate(p: ChainArrays, fam: Family, W: np.ndarray, U: np.ndarray, C: np.n
     nan = np.full((B * K, n), np.nan)
     out = {k: nan.copy() for k in ("radius", "phase", "fn", "ft", "slip", "ratio", "twist", "mod", "vmod")}
     maxre = np.full(B * K, np.nan)
+    satf = np.zeros(B * K, dtype=bool)
     speed = np.where(sol, Uf[:, -1], np.nan)
     idx = np.flatnonzero(sol)
     if idx.size:
@@ -265,14 +264,16 @@ def _evaluate(p: ChainArrays, fam: Family, W: np.ndarray, U: np.ndarray, C: np.n
             out["ratio"][idx] = np.where(contact, np.abs(ft) / (p0.mud[:, None] * parts["fn"]), 0.0)
         out["twist"][idx] = tw
         if eig:
-            mr, mod, vmod = stability_and_modulation(pa, p0, q, om_w, om_d, contact)
+            mr, mod, vmod, sat = stability_and_modulation(pa, p0, q, om_w, om_d, contact)
             maxre[idx] = mr
             out["mod"][idx] = mod
             out["vmod"][idx] = vmod
+            satf[idx] = sat
     shape = (B, K)
     r = lambda a: a.reshape(shape + (n,))
     return RollingBranch(family=fam, whirl=np.where(solved, W, np.nan), speed=speed.reshape(shape),
                          radius=r(out["radius"]), phase=r(out["phase"]), normal_force=r(out["fn"]),
                          friction_force=r(out["ft"]), slip=r(out["slip"]), friction_ratio=r(out["ratio"]),
                          twist=r(out["twist"]), max_real_eig=maxre.reshape(shape), fn_modulation=r(out["mod"]),
-                         slip_modulation=r(out["vmod"]), contact=C & solved[..., None], solved=solved, V0=p.V0.copy())
+                         slip_modulation=r(out["vmod"]), contact=C & solved[..., None], solved=solved, V0=p.V0.copy(),
+                         saturated=satf.reshape(shape))
