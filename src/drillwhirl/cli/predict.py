@@ -96,8 +96,8 @@ def predict_cmd(case_name, excite_mode, speeds, hook_load, as_json, out) -> None
     click.echo(f"{case.name}: {chain.n} discs, speeds {lo:.4g}-{hi:.4g} Hz")
     for i, v in enumerate(res["forward_contact_onset_hz"]):
         click.echo(f"  forward contact onset, disc {i + 1}: {_fmt(v)}")
-    bw = ", ".join(f"{a:.5g}-{b:.5g}" for a, b in res["backward_whirl_hz"]) or "none"
-    click.echo(f"  rolling backward whirl exists: {bw} Hz")
+    bw = ", ".join(f"{a:.5g}-{b:.5g} Hz" for a, b in res["backward_whirl_hz"]) or "nowhere in the range"
+    click.echo(f"  rolling backward whirl exists: {bw}")
     click.echo(f"  run-up jumps into backward whirl at {_fmt(res['jump_hz'])}; run-down drops out at "
                f"{_fmt(res['drop_hz'])}")
     click.echo("  kinematic floor f_n delta/R: " + ", ".join(f"mode {k + 1} {v:.4g} Hz"

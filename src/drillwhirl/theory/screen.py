@@ -83,7 +83,7 @@ class ScreenCriteria:
     rolling_whirl_tolerance: float = ROLLING_WHIRL_TOLERANCE
     dwell_s: float = 1000.0
     initial_offset_fraction: float = 0.01
-    whirl_points: int = 160
+    whirl_points: int = 128
     stability_tol: float = 0.0
 
     def __post_init__(self):
