@@ -13,7 +13,7 @@ import numpy as np
 
 from ..errors import InputError
 from .chain import DiscChain
-from .dynamics import state_size
+from .layout import split_state, state_size
 
 KINDS = ("quiescent", "backward-whirl")
 
@@ -33,22 +33,23 @@ def initial_state(chain: DiscChain, speed_hz: float, kind: str = "quiescent", of
     """
     n = chain.n
     u = np.zeros(state_size(n))
+    p = split_state(u)
     c, s = math.cos(angle), math.sin(angle)
     if kind == "quiescent":
         d = np.asarray(chain.clearance, dtype=float)
         if not (0.0 <= offset) or (chain.contact.enabled and np.any(offset >= d)):
             raise InputError("initial.offset", offset, f"0 <= offset < clearance ({d.min():g} m)")
-        u[0:n] = offset * c
-        u[n:2 * n] = offset * s
+        p.x[:] = offset * c
+        p.y[:] = offset * s
     elif kind == "backward-whirl":
         d = np.asarray(chain.clearance, dtype=float)
         R = np.asarray(chain.radius, dtype=float)
         om = 2 * math.pi * speed_hz
-        u[0:n] = d * c
-        u[n:2 * n] = d * s
+        p.x[:] = d * c
+        p.y[:] = d * s
         vt = -R * om                 # tangential speed for zero slip: ρ α̇ = −R Ω
-        u[3 * n:4 * n] = -vt * s
-        u[4 * n:5 * n] = vt * c
+        p.vx[:] = -vt * s
+        p.vy[:] = vt * c
     else:
         raise InputError("initial", kind, f"one of {', '.join(KINDS)}")
     return u

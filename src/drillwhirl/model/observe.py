@@ -1,7 +1,22 @@
 """Quantities derived from sampled states: wall forces, slip, spin, energy.
 
-Compiled with the same contact laws the right-hand side uses, so a diagnostic can never
-disagree with the dynamics.
+The forces are evaluated with the compiled contact laws of :mod:`drillwhirl.contact.laws`,
+the functions the right-hand side (:func:`drillwhirl.model.dynamics.rhs`) and its
+Jacobian call -- there is no copy of a law here:
+
+* F_n is :func:`~drillwhirl.contact.laws.normal_force`, the physical (clipped) law of ρ
+  and ρ̇ alone, independent of the integrator's frozen contact mode.  The right-hand
+  side applies its unclipped branch :func:`~drillwhirl.contact.laws.pushing_normal_force`
+  while a disc's mode is frozen to pushing, and 0 otherwise; the two agree wherever the
+  frozen mode matches the sign of the switching function
+  (:func:`~drillwhirl.contact.laws.contact_switch`), which the kernels maintain between
+  located crossings.  Within the location tolerance of a crossing they can differ.
+* F_t is :func:`~drillwhirl.contact.laws.friction_force` of that F_n.  What this module
+  computes itself is only the kinematics, with its own rounding: the normalised slip is
+  V_rel/V_0 here (a division) and V_rel·(1/V_0) in the right-hand side (the precomputed
+  inverse); ρ̇ is (x ẋ + y ẏ)/ρ here and (x/ρ) ẋ + (y/ρ) ẏ there, V_rel likewise.  So
+  away from crossings a diagnostic differs from the force the integrator applied in the
+  last bits only.
 """
 from __future__ import annotations
 
@@ -11,64 +26,63 @@ import numpy as np
 from numba import njit
 
 from ..contact.laws import friction_force, normal_force
-from .dynamics import P_CS, P_DELTA, P_JT, P_KS, P_MT, P_MU, P_MUD, P_ON, P_PHI, P_R, P_V0
+from .layout import KernelArgs, split_state, state_offsets
 
 
 @njit(cache=True)
-def _observe(U, psi, psid, P, rho, fn, ft, vrel, spin):
+def _observe(U, psi, psid, tab, rho, fn, ft, vrel, spin):
     ns = U.shape[0]
-    n = P.shape[0]
+    n = tab.lateral_mass.size
+    o = state_offsets(n)
     for k in range(ns):
         for i in range(n):
-            x = U[k, i]
-            y = U[k, n + i]
-            vx = U[k, 3 * n + i]
-            vy = U[k, 4 * n + i]
-            w = U[k, 5 * n + i]
+            x = U[k, o.x + i]
+            y = U[k, o.y + i]
+            vx = U[k, o.vx + i]
+            vy = U[k, o.vy + i]
+            w = U[k, o.theta_rate + i]
             r = math.sqrt(x * x + y * y)
             om = psid[k] + w
             rho[k, i] = r
             spin[k, i] = om
             f = 0.0
-            vr = om * P[i, P_R]
+            vr = om * tab.radius[i]
             if r > 1e-300:
                 vr += (x * vy - y * vx) / r
             t = 0.0
-            if P[i, P_ON] > 0.0 and r > P[i, P_DELTA]:
+            if tab.contact_on[i] > 0.0 and r > tab.clearance[i]:
                 rd = (x * vx + y * vy) / r
-                f = normal_force(r - P[i, P_DELTA], rd, P[i, P_KS], P[i, P_CS])
-                t = friction_force(vr, f, P[i, P_MUD], P[i, P_V0])
+                f = normal_force(r - tab.clearance[i], rd, tab.contact_stiffness[i], tab.contact_damping[i])
+                t = friction_force(vr / tab.slip_velocity[i], f, tab.friction[i])
             fn[k, i] = f
             ft[k, i] = t
             vrel[k, i] = vr
 
 
-def observe(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: tuple) -> dict[str, np.ndarray]:
+def observe(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) -> dict[str, np.ndarray]:
     """Per sample and disc: radius ρ [m], wall force F_n [N], friction F_t [N] (along
     t̂), slip speed V_rel [m/s] and absolute spin Ψ̇+θ̇ [rad/s]."""
-    P = args[0]
-    ns, n = U.shape[0], P.shape[0]
+    tab = args.table
+    ns, n = U.shape[0], tab.lateral_mass.size
     out = {k: np.empty((ns, n)) for k in ("rho", "fn", "ft", "vrel", "spin")}
     _observe(np.ascontiguousarray(U), np.ascontiguousarray(psi, dtype=float),
-             np.ascontiguousarray(psid, dtype=float), P, out["rho"], out["fn"], out["ft"], out["vrel"], out["spin"])
+             np.ascontiguousarray(psid, dtype=float), tab, out["rho"], out["fn"], out["ft"], out["vrel"], out["spin"])
     return out
 
 
-def energy(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: tuple) -> np.ndarray:
+def energy(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) -> np.ndarray:
     """Mechanical energy E [J] per sample: kinetic (absolute) + lateral and torsional
     springs + wall spring ½ k_s max(ρ−δ, 0)²."""
-    P, K, Kt = args[0], args[1], args[2]
-    n = P.shape[0]
-    U = np.atleast_2d(U)
-    x, y, th = U[:, :n], U[:, n:2 * n], U[:, 2 * n:3 * n]
-    vx, vy, w = U[:, 3 * n:4 * n], U[:, 4 * n:5 * n], U[:, 5 * n:6 * n]
+    tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
+    p = split_state(np.atleast_2d(U))
+    x, y, th, vx, vy, w = p.x, p.y, p.theta, p.vx, p.vy, p.theta_rate
     spin = psid[:, None] + w
-    a = psi[:, None] + th + P[:, P_PHI]
-    mt, mu, jt = P[:, P_MT], P[:, P_MU], P[:, P_JT]
-    T = 0.5 * mt * (vx**2 + vy**2) + 0.5 * jt * spin**2 + mu * spin * (-vx * np.sin(a) + vy * np.cos(a))
+    a = psi[:, None] + th + tab.phase
+    mt, ub, jt = tab.lateral_mass, tab.unbalance, tab.torsional_inertia
+    T = 0.5 * mt * (vx**2 + vy**2) + 0.5 * jt * spin**2 + ub * spin * (-vx * np.sin(a) + vy * np.cos(a))
     V = 0.5 * (np.einsum("ki,ij,kj->k", x, K, x) + np.einsum("ki,ij,kj->k", y, K, y)
                + np.einsum("ki,ij,kj->k", th, Kt, th))
     rho = np.hypot(x, y)
-    pen = np.where(P[:, P_ON] > 0, np.maximum(rho - P[:, P_DELTA], 0.0), 0.0)
-    Vc = 0.5 * P[:, P_KS] * pen**2
+    pen = np.where(tab.contact_on > 0, np.maximum(rho - tab.clearance, 0.0), 0.0)
+    Vc = 0.5 * tab.contact_stiffness * pen**2
     return T.sum(axis=1) + V + Vc.sum(axis=1)

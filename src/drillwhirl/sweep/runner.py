@@ -28,6 +28,7 @@ from ..integrate.solve import STATUS_TEXT, SolverOptions, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
+from ..model.layout import split_state
 from ..model.observe import observe
 from ..spectrum.averaged import SpectrumOptions, averaged_spectra, frequency_grids, peak_frequency
 from .programme import SpeedStep
@@ -265,7 +266,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             alpha = TWO_PI * st.acceleration_hz_per_s
             u = state.u.copy()
             if prev_end_omega is not None and om != prev_end_omega:
-                u[5 * n:6 * n] -= om - prev_end_omega    # impulse: absolute spin continuous
+                split_state(u).theta_rate[:] -= om - prev_end_omega    # impulse: absolute spin continuous
             dyn.set_drive(prob.args, state.t, state.psi, om, alpha)
             w0 = _time.perf_counter()
             tr = solve(prob, state.t, u, st.dwell_s, fs, options.solver)
@@ -279,7 +280,8 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             n_keep = tr.t.size
             i0 = min(int(math.ceil(options.spectrum.settle_fraction * n_keep)), n_keep - 8)
             sl = slice(max(i0, 0), n_keep)
-            xs, ys = tr.u[sl, :n], tr.u[sl, n:2 * n]
+            parts = split_state(tr.u)
+            xs, ys = parts.x[sl], parts.y[sl]
             f1, ax, f2, az = averaged_spectra(xs, ys, fs, options.spectrum)
             dmin = 2.0 * (f1[1] - f1[0])
             pk = peak_frequency(f2, az, dmin)
@@ -320,9 +322,9 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             state.spec_z.append(az)
             sel = slice(decim - 1, n_keep, decim)
             state.ts["time"].append(tr.t[sel])
-            state.ts["x"].append(tr.u[sel, :n])
-            state.ts["y"].append(tr.u[sel, n:2 * n])
-            state.ts["theta"].append(tr.u[sel, 2 * n:3 * n])
+            state.ts["x"].append(parts.x[sel])
+            state.ts["y"].append(parts.y[sel])
+            state.ts["theta"].append(parts.theta[sel])
             state.ts["rho"].append(obs["rho"][sel] / clearance)
             state.ts["speed"].append(psid_s[sel] / TWO_PI)
             state.ts["step"].append(np.full(tr.t[sel].size, k, dtype=np.int64))
@@ -331,8 +333,9 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             state.stats["wall_time_s"] += wall
             state.step_wall.append(wall)
             uf = tr.final
-            state.friction_work.append(float(uf[6 * n] - u[6 * n]))
-            state.other_work.append(float(uf[6 * n + 1] - u[6 * n + 1]))
+            end, begin = split_state(uf), split_state(u)
+            state.friction_work.append(float(end.friction_work - begin.friction_work))
+            state.other_work.append(float(end.other_work - begin.other_work))
             # ---- hand-over ------------------------------------------------------------
             state.psi, _ = _drive_at(t0 + st.dwell_s, t0, state.psi, om, alpha)
             state.psi = math.fmod(state.psi, TWO_PI * 1e6)
@@ -368,15 +371,15 @@ def f1_f2(state: SweepState, options: RunOptions, steps) -> tuple[np.ndarray, np
 
 
 def _divergence(tr, chain: DiscChain, st: SpeedStep, t_start: float) -> DivergenceError:
-    n = chain.n
-    u = tr.final
+    p = split_state(tr.final)
     t = tr.stats.get("t_reached_s", t_start)
     hint = f"at {st.speed_hz:g} Hz; {STATUS_TEXT.get(tr.status, 'failure')}; try a smaller time step or tolerance"
-    bad = ~np.isfinite(u[:6 * n])
-    if bad.any():
-        j = int(np.flatnonzero(bad)[0])
-        names = ("x", "y", "theta", "x velocity", "y velocity", "theta velocity")
-        return DivergenceError(t, j % n + 1, names[j // n], float(u[j]), hint)
-    rho = np.hypot(u[:n], u[n:2 * n]) / np.asarray(chain.clearance)
+    for part, name in ((p.x, "x"), (p.y, "y"), (p.theta, "theta"), (p.vx, "x velocity"), (p.vy, "y velocity"),
+                       (p.theta_rate, "theta velocity")):
+        bad = ~np.isfinite(part)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            return DivergenceError(t, i + 1, name, float(part[i]), hint)
+    rho = np.hypot(p.x, p.y) / np.asarray(chain.clearance)
     i = int(np.argmax(rho))
     return DivergenceError(t, i + 1, "radius/clearance", float(rho[i]), hint)

@@ -1,0 +1,195 @@
+"""The named interface between the model and its compiled kernels.
+
+Everything the compiled functions of :mod:`.dynamics`, :mod:`.jacobian` and
+:mod:`.observe` read is a :class:`KernelArgs`: named tuples of NumPy arrays, one name per
+quantity, so no kernel indexes a table column or a drive slot by number.
+
+* :class:`DiscTable` -- the per-disc parameters, one 1-D float64 array (length N) per
+  quantity, named as on :class:`~drillwhirl.model.chain.DiscChain` and
+  :class:`~drillwhirl.model.chain.ContactLaw`, plus precomputed inverses (``inv_``).
+* :class:`Drive` -- the constants of the current drive segment
+  Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)², each a length-1 array so that
+  :func:`set_drive` rewrites them in place between calls of the integrators.
+* :class:`KernelArgs` -- the ``args`` of the kernel contract (see
+  :mod:`drillwhirl.integrate.kernels`): table, lateral and torsional stiffness, drive and
+  the frozen contact mode (1.0 while the wall pushes disc i, else 0.0).
+* :class:`StateParts` -- the state layout.  The state vector (length 6N+2) is
+  x(N), y(N), θ(N), ẋ(N), ẏ(N), θ̇(N), W_f, W_o (W_f: work of friction, W_o: work of every
+  other non-conservative force and of the drive).  :func:`split_state` names its parts
+  in Python (one state or a sample array); compiled code indexes it through the
+  :class:`StateOffsets` of :func:`state_offsets`, from the same definition.
+
+Numba types these named tuples by their class, so the classes live at module level
+here: a compiled function taking them is cached on disk and found again by a later
+process.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+N_DISC_BLOCKS = 6      # x, y, θ, ẋ, ẏ, θ̇: N values each, in this order; then W_f, W_o
+N_ACCUMULATORS = 2
+
+
+class DiscTable(NamedTuple):
+    """Per-disc parameters (each a float64 array of length N; SI units)."""
+
+    lateral_mass: np.ndarray          # M̃ = M + m [kg]
+    unbalance: np.ndarray             # m e [kg m]
+    torsional_inertia: np.ndarray     # J̃ = J + m e² [kg m²]
+    phase: np.ndarray                 # φ [rad]
+    lateral_damping: np.ndarray       # c [N s/m]
+    torsional_damping: np.ndarray     # c_t [N m s/rad]
+    radius: np.ndarray                # R [m]
+    clearance: np.ndarray             # δ [m]
+    max_radius: np.ndarray            # runaway limit of ρ [m] (the guard)
+    contact_stiffness: np.ndarray     # k_s [N/m]
+    contact_damping: np.ndarray       # c_s [N s/m]
+    friction: np.ndarray              # μ_d [-]
+    slip_velocity: np.ndarray         # V_0 [m/s]
+    contact_on: np.ndarray            # 1.0 with a wall, 0.0 without
+    inv_lateral_mass: np.ndarray      # 1/M̃ [1/kg]
+    inv_effective_inertia: np.ndarray  # 1/(J̃ − (m e)²/M̃) = 1/(J + m e² M/M̃) [1/(kg m²)]
+    inv_slip_velocity: np.ndarray     # 1/V_0 [s/m]
+
+
+class Drive(NamedTuple):
+    """Constants of the drive segment (each a float64 array of length 1)."""
+
+    t0: np.ndarray        # segment start t₀ [s]
+    psi0: np.ndarray      # Ψ(t₀) [rad]
+    omega0: np.ndarray    # Ψ̇(t₀) [rad/s]
+    alpha: np.ndarray     # Ψ̈ [rad/s²]
+
+
+class KernelArgs(NamedTuple):
+    """The ``args`` every compiled callable of the model receives."""
+
+    table: DiscTable
+    lateral_stiffness: np.ndarray     # K, N×N [N/m]
+    torsional_stiffness: np.ndarray   # K_t, N×N [N m/rad]
+    drive: Drive
+    contact_mode: np.ndarray          # N: 1.0 while the wall pushes disc i (frozen per step)
+
+
+class StateParts(NamedTuple):
+    """Named parts of a state vector (views of it)."""
+
+    x: np.ndarray
+    y: np.ndarray
+    theta: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    theta_rate: np.ndarray            # θ̇, relative to the drive
+    friction_work: np.ndarray         # W_f [J]
+    other_work: np.ndarray            # W_o [J]
+
+
+def state_size(n: int) -> int:
+    """Length of the state vector of an N-disc chain."""
+    return N_DISC_BLOCKS * n + N_ACCUMULATORS
+
+
+def disc_count(size: int) -> int:
+    """N from the length of a state vector (6N+2)."""
+    n, rest = divmod(size - N_ACCUMULATORS, N_DISC_BLOCKS)
+    if rest or n < 1:
+        raise ValueError(f"a state of length {size} is not 6N+2 for any N >= 1")
+    return n
+
+
+class StateOffsets(NamedTuple):
+    """Where each part of a state vector starts (the per-disc parts are N long)."""
+
+    x: int
+    y: int
+    theta: int
+    vx: int
+    vy: int
+    theta_rate: int
+    friction_work: int
+    other_work: int
+
+
+def _state_offsets(n):
+    return StateOffsets(0, n, 2 * n, 3 * n, 4 * n, 5 * n, 6 * n, 6 * n + 1)
+
+
+# The compiled twin: the same offsets inside the kernels (``u[o.vx + i]`` is ẋ_i).  The
+# kernels index the state through offsets, not through views: a view is an array struct
+# built at every call, and slicing the state into views in rhs, switch and guard made the
+# rk4 integration about twice as slow (benchmarks/bench_sweep.py, part a).
+state_offsets = njit(cache=True, inline="always")(_state_offsets)
+state_offsets.__doc__ = """Compiled :class:`StateOffsets` of an ``n``-disc state (the layout
+:func:`split_state` slices by)."""
+
+
+def split_state(u: np.ndarray) -> StateParts:
+    """Views of the parts of a state ``u`` (shape (6N+2,)) or of a sample array (shape
+    (..., 6N+2), the state along the last axis).
+
+    The per-disc parts have shape (..., N); the accumulators ``friction_work`` and
+    ``other_work`` have shape (...): a 0-d view for a single state (``float()`` reads
+    it; ``p.friction_work[...] = w`` writes it).  Writing to a part writes to ``u``.
+    """
+    n = disc_count(u.shape[-1])
+    o = _state_offsets(n)
+    return StateParts(u[..., o.x:o.x + n], u[..., o.y:o.y + n], u[..., o.theta:o.theta + n], u[..., o.vx:o.vx + n],
+                      u[..., o.vy:o.vy + n], u[..., o.theta_rate:o.theta_rate + n], u[..., o.friction_work],
+                      u[..., o.other_work])
+
+
+def _column(values, n: int) -> np.ndarray:
+    a = np.empty(n)
+    a[:] = values
+    return a
+
+
+def pack(chain, max_radius_factor: float | None = None) -> KernelArgs:
+    """The :class:`KernelArgs` of ``chain`` (drive zero, every disc free of the wall).
+
+    ``max_radius_factor``: a disc farther than this many clearances from the axis stops
+    a run as diverged (default 10 with contact, 1e4 without).
+    """
+    n = chain.n
+    c = chain.contact
+    on = bool(c.enabled)
+    if max_radius_factor is None:
+        max_radius_factor = 10.0 if on else 1e4
+    lateral_mass = _column(chain.lateral_mass, n)
+    unbalance = _column(chain.unbalance, n)
+    torsional_inertia = _column(chain.torsional_inertia, n)
+    slip_velocity = _column(c.slip_velocity, n)
+    table = DiscTable(
+        lateral_mass=lateral_mass,
+        unbalance=unbalance,
+        torsional_inertia=torsional_inertia,
+        phase=_column(chain.phase, n),
+        lateral_damping=_column(chain.lateral_damping, n),
+        torsional_damping=_column(chain.torsional_damping, n),
+        radius=_column(chain.radius, n),
+        clearance=_column(chain.clearance, n),
+        max_radius=_column(max_radius_factor * np.maximum(np.asarray(chain.clearance), 1e-12), n),
+        contact_stiffness=_column(c.stiffness, n),
+        contact_damping=_column(c.damping, n),
+        friction=_column(c.friction, n),
+        slip_velocity=slip_velocity,
+        contact_on=_column(1.0 if on else 0.0, n),
+        inv_lateral_mass=1.0 / lateral_mass,
+        inv_effective_inertia=1.0 / (torsional_inertia - unbalance ** 2 / lateral_mass),
+        inv_slip_velocity=1.0 / slip_velocity,
+    )
+    drive = Drive(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
+    return KernelArgs(table=table,
+                      lateral_stiffness=np.array(chain.lateral_stiffness, dtype=np.float64, order="C"),
+                      torsional_stiffness=np.array(chain.torsional_stiffness, dtype=np.float64, order="C"),
+                      drive=drive, contact_mode=np.zeros(n))
+
+
+def set_drive(args: KernelArgs, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:
+    """Set the drive segment Ψ(t) = ψ₀ + Ω₀(t−t₀) + ½α(t−t₀)² (rad, rad/s, rad/s²) in place."""
+    d = args.drive
+    d.t0[0], d.psi0[0], d.omega0[0], d.alpha[0] = t0, psi0, omega0, alpha
