@@ -30,6 +30,7 @@ def part_a() -> None:
     from drillwhirl.integrate.solve import SolverOptions, solve
     from drillwhirl.model import dynamics as dyn
     from drillwhirl.model.initial import initial_state
+    from drillwhirl.model.layout import split_state
     from drillwhirl.model.stability import auto_time_step
 
     ch = load_case("paper-two-disc").chain
@@ -38,12 +39,12 @@ def part_a() -> None:
     prob = dyn.make_problem(ch, frequency_hz=5 * f)
     dyn.set_drive(prob.args, 0.0, 0.0, 2 * math.pi * f, 0.0)
     u0 = initial_state(ch, f, "backward-whirl")
-    n = ch.n
     dt = auto_time_step(ch, f)
 
     def whirl(tt, U):
         k = tt > tt[-1] / 2
-        ang = np.unwrap(np.arctan2(U[k, n], U[k, 0]))
+        q = split_state(U[k])
+        ang = np.unwrap(np.arctan2(q.y[:, 0], q.x[:, 0]))
         return (ang[-1] - ang[0]) / (2 * math.pi * (tt[k][-1] - tt[k][0]))
 
     rows = []

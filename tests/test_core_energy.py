@@ -27,6 +27,7 @@ import pytest
 from drillwhirl.integrate.solve import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.chain import chain_stiffness
+from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import energy, observe
 
 DTS = (4e-4, 2.8e-4, 2e-4, 1.4e-4, 1e-4)
@@ -38,9 +39,10 @@ def thrown_state():
     """Both discs thrown from the centre (disc 1 at (5, 4) cm/s, disc 2 at (−2, 3) cm/s)
     and a relative spin on disc 1 (excites the torsional coupling)."""
     u = np.zeros(dyn.state_size(2))
-    u[6], u[7] = 0.05, -0.02      # ẋ1, ẋ2
-    u[8], u[9] = 0.04, 0.03       # ẏ1, ẏ2
-    u[10] = 0.3                   # θ̇1
+    p = split_state(u)
+    p.vx[:] = 0.05, -0.02         # ẋ1, ẋ2
+    p.vy[:] = 0.04, 0.03          # ẏ1, ẏ2
+    p.theta_rate[0] = 0.3         # θ̇1
     return u
 
 
@@ -80,7 +82,8 @@ def test_energy_conserved_through_impacts_at_rk4_rate(conservative_chain):
         assert (obs["fn"] > 0).mean() > 0.01
         # nothing non-conservative acted: the work accumulators stay at round-off (a wall
         # force held to its branch up to a located crossing may leave ~1e-12 of E there)
-        assert np.abs(U[:, 12:14]).max() <= 1e-9 * E[0]
+        W = split_state(U)
+        assert max(np.abs(W.friction_work).max(), np.abs(W.other_work).max()) <= 1e-9 * E[0]
     p = slope(DTS, errs)
     assert 3.5 <= p <= 5.5, (p, errs)
     assert errs[-1] < 1e-7
@@ -98,12 +101,13 @@ def test_energy_balance_with_damping_friction_and_drive(paper_chain):
     res, work = [], []
     for dt in (4e-4, 2e-4, 1e-4):
         tr, t, U, psi, psid, E, prob = run(chain, dt, 30.0, alpha=alpha)
-        r = E - E[0] - (U[:, 12] + U[:, 13])
+        W = split_state(U)
+        r = E - E[0] - (W.friction_work + W.other_work)
         res.append(np.abs(r).max())
-        work.append(abs(U[-1, 12]) + abs(U[-1, 13]))
+        work.append(abs(W.friction_work[-1]) + abs(W.other_work[-1]))
         assert tr.stats["located_events"] > 100
     assert work[-1] > 0.5 * E[0]            # the balance is not trivially small
-    assert U[-1, 12] < 0                    # friction removed energy
+    assert W.friction_work[-1] < 0          # friction removed energy
     p = slope((4e-4, 2e-4, 1e-4), res)
     assert p >= 3.5, (p, res)
     assert res[-1] < 1e-7 * work[-1]
@@ -114,12 +118,14 @@ def test_energy_balance_with_wall_dashpot_closes(paper_chain):
     at dt = 2e-4 s (its convergence rate is tested below)."""
     alpha = 2 * math.pi * 0.01
     tr, t, U, psi, psid, E, prob = run(paper_chain, 2e-4, 30.0, alpha=alpha)
-    r = E - E[0] - (U[:, 12] + U[:, 13])
-    work = abs(U[-1, 12]) + abs(U[-1, 13])
+    W = split_state(U)
+    r = E - E[0] - (W.friction_work + W.other_work)
+    work = abs(W.friction_work[-1]) + abs(W.other_work[-1])
     assert np.abs(r).max() < 1e-4 * work
     # an accurate adaptive run closes it much better (same identity, smaller error)
     tr, t, U, psi, psid, E, prob = run(paper_chain, None, 30.0, alpha=alpha, method="dopri5")
-    r = E - E[0] - (U[:, 12] + U[:, 13])
+    W = split_state(U)
+    r = E - E[0] - (W.friction_work + W.other_work)
     assert np.abs(r).max() < 1e-5 * work
 
 
@@ -131,7 +137,8 @@ def test_energy_balance_with_wall_dashpot_keeps_rk4_order(paper_chain):
     res = []
     for dt in (4e-4, 2e-4, 1e-4):
         tr, t, U, psi, psid, E, prob = run(paper_chain, dt, 30.0, alpha=alpha)
-        res.append(np.abs(E - E[0] - (U[:, 12] + U[:, 13])).max())
+        W = split_state(U)
+        res.append(np.abs(E - E[0] - (W.friction_work + W.other_work)).max())
     assert slope((4e-4, 2e-4, 1e-4), res) >= 3.5, res
 
 
@@ -146,7 +153,7 @@ def test_friction_power_never_positive(paper_chain):
     contact = fn > 0
     assert contact.mean() > 0.1 and np.abs(ft).max() > 0
     assert np.all(ft * vrel <= 0.0)
-    assert np.all(np.diff(U[:, 12]) <= 0.0)
+    assert np.all(np.diff(split_state(U).friction_work) <= 0.0)
     mu, v0 = paper_chain.contact.friction, paper_chain.contact.slip_velocity
     sliding = contact & (np.abs(vrel) > 3 * v0)
     assert sliding.sum() >= 20
@@ -169,7 +176,7 @@ def test_friction_brakes_the_spin_and_kicks_the_orbit_backward(paper_chain):
     omega0 = 2 * math.pi * 0.5
     dyn.set_drive(prob.args, 0.0, 0.0, omega0, 0.0)
     u0 = np.zeros(dyn.state_size(2))
-    u0[6] = 0.05                              # disc 1 thrown along +x; disc 2 at rest, centred
+    split_state(u0).vx[0] = 0.05              # disc 1 thrown along +x; disc 2 at rest, centred
     tr = solve(prob, 0.0, u0, 1.0, 1000.0, SolverOptions("rk4", dt=1e-4))
     t = np.concatenate([[0.0], tr.t])
     U = np.vstack([u0, tr.u])
@@ -178,12 +185,13 @@ def test_friction_brakes_the_spin_and_kicks_the_orbit_backward(paper_chain):
     hit = np.flatnonzero(obs["fn"][:, 0] > 0)
     assert hit.size > 0
     after = hit[-1] + 1
-    spin = omega0 + U[:, 10:12]
+    p = split_state(U)
+    spin = omega0 + p.theta_rate
     assert spin[after, 0] < omega0 - 1e-3          # braked during the impact
     assert spin[after, 1] == omega0                # the untouched disc keeps its spin
-    L = U[:, 0] * U[:, 8] - U[:, 2] * U[:, 6]      # x1 ẏ1 − y1 ẋ1 (orbital angular momentum / M̃)
+    L = p.x[:, 0] * p.vy[:, 0] - p.y[:, 0] * p.vx[:, 0]    # x1 ẏ1 − y1 ẋ1 (orbital angular momentum / M̃)
     assert np.abs(L[: hit[0]]).max() == 0.0
     assert L[after] < 0                            # backward
-    assert U[-1, 12] < 0 and np.all(U[:, 13] == 0.0)
+    assert p.friction_work[-1] < 0 and np.all(p.other_work == 0.0)
     E = energy(U, psi, psid, prob.args)
-    np.testing.assert_allclose(E - E[0], U[:, 12], rtol=0, atol=1e-9 * E[0])
+    np.testing.assert_allclose(E - E[0], p.friction_work, rtol=0, atol=1e-9 * E[0])

@@ -19,28 +19,39 @@ import pytest
 
 from drillwhirl.integrate.solve import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
+from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import observe
 
 N = 2
 T = 30.0
 OMEGA = 2 * math.pi * 0.25
-PAIRS = ((0, 2), (1, 3), (6, 8), (7, 9))   # (x_i, y_i) and (ẋ_i, ẏ_i) of disc 1, 2
+DISC_PARTS = ("x", "y", "theta", "vx", "vy", "theta_rate")
 
 
 def rotate(u, beta):
+    """(x_i, y_i) and (ẋ_i, ẏ_i) of every disc rotated by β."""
     v = np.array(u, dtype=float, copy=True)
     c, s = math.cos(beta), math.sin(beta)
-    for ix, iy in PAIRS:
-        v[..., ix] = c * u[..., ix] - s * u[..., iy]
-        v[..., iy] = s * u[..., ix] + c * u[..., iy]
+    p, q = split_state(u), split_state(v)
+    for (a, b), (qa, qb) in (((p.x, p.y), (q.x, q.y)), ((p.vx, p.vy), (q.vx, q.vy))):
+        qa[...] = c * a - s * b
+        qb[...] = s * a + c * b
     return v
+
+
+def parts(u, *names):
+    """The named per-disc parts of ``u`` side by side (along the last axis)."""
+    p = split_state(u)
+    return np.concatenate([getattr(p, k) for k in names], axis=-1)
 
 
 def start():
     u = np.zeros(dyn.state_size(N))
-    u[0], u[3] = 0.004, -0.003          # x1, y2
-    u[6], u[7], u[8], u[9] = 0.05, -0.02, 0.02, 0.03
-    u[10] = 0.3                          # θ̇1
+    p = split_state(u)
+    p.x[0], p.y[1] = 0.004, -0.003      # x1, y2
+    p.vx[:] = 0.05, -0.02
+    p.vy[:] = 0.02, 0.03
+    p.theta_rate[0] = 0.3               # θ̇1
     return u
 
 
@@ -72,11 +83,10 @@ def test_rotated_start_rotates_the_response(chain, method):
     for beta in (0.7, math.pi / 2, -2.3):
         rot = run(chain.with_(phase=chain.phase + beta), rotate(u0, beta), opts)
         d = np.abs(rotate(ref.u, beta) - rot.u)
-        assert d[:, 0:4].max() <= factor * err_est[:, 0:4].max()            # x, y
-        assert d[:, 4:6].max() <= factor * err_est[:, 4:6].max()            # θ (unrotated)
-        assert d[:, 6:12].max() <= factor * err_est[:, 6:12].max()          # velocities
+        for names in (("x", "y"), ("theta",), ("vx", "vy", "theta_rate")):     # θ unrotated
+            assert parts(d, *names).max() <= factor * parts(err_est, *names).max()
         if method == "rk4":
-            assert d[:, 0:4].max() < 1e-6 * chain.clearance[0]
+            assert parts(d, "x", "y").max() < 1e-6 * chain.clearance[0]
 
 
 def test_contact_forces_depend_on_radius_not_angle(chain):
@@ -86,10 +96,11 @@ def test_contact_forces_depend_on_radius_not_angle(chain):
     dyn.set_drive(prob.args, 0.0, 0.4, OMEGA, 0.0)
     d = chain.clearance[0]
     u = np.zeros(dyn.state_size(N))
-    u[0], u[1] = d + 2e-6, d + 5e-6                 # both discs pushing into the wall along x
-    u[6], u[7] = 0.01, -0.002                       # radial velocities
-    u[8], u[9] = -0.05, 0.03                        # tangential velocities (one slips, one rolls forward)
-    u[10], u[11] = 0.2, -0.1
+    p = split_state(u)
+    p.x[:] = d + 2e-6, d + 5e-6                     # both discs pushing into the wall along x
+    p.vx[:] = 0.01, -0.002                          # radial velocities
+    p.vy[:] = -0.05, 0.03                           # tangential velocities (one slips, one rolls forward)
+    p.theta_rate[:] = 0.2, -0.1
     betas = np.linspace(0, 2 * math.pi, 24, endpoint=False)
     f0 = np.empty_like(u)
     dyn.rhs(0.0, u, prob.args, f0)
@@ -103,10 +114,11 @@ def test_contact_forces_depend_on_radius_not_angle(chain):
         rows.append([obs[k][0] for k in ("rho", "fn", "ft", "vrel")])
         fb = np.empty_like(u)
         dyn.rhs(0.0, ub, p_b.args, fb)
-        np.testing.assert_allclose(fb[:12], rotate(f0, b)[:12], rtol=1e-10, atol=1e-12 * np.abs(f0[:12]).max())
+        np.testing.assert_allclose(parts(fb, *DISC_PARTS), parts(rotate(f0, b), *DISC_PARTS), rtol=1e-10,
+                                   atol=1e-12 * np.abs(parts(f0, *DISC_PARTS)).max())
     rows = np.array(rows)                             # (angle, quantity, disc)
     assert np.all(rows[:, 1] > 0)                     # the wall pushes at every angle
     np.testing.assert_allclose(rows, np.broadcast_to(rows[0], rows.shape), rtol=1e-12, atol=1e-15)
     # and F_n is the penalty law of ρ and ρ̇ alone
     ks, cs = chain.contact.stiffness, chain.contact.damping
-    np.testing.assert_allclose(rows[0, 1], ks * (u[0:2] - d) + cs * u[6:8], rtol=1e-12)
+    np.testing.assert_allclose(rows[0, 1], ks * (p.x - d) + cs * p.vx, rtol=1e-12)

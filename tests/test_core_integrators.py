@@ -29,6 +29,7 @@ import pytest
 from drillwhirl.integrate.solve import SolverOptions, solve
 from drillwhirl.integrate.tableaus import METHOD_ORDER
 from drillwhirl.model import dynamics as dyn
+from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import observe
 
 T = 2.0
@@ -40,6 +41,12 @@ STEPS = {
     "rosw3": (1e-3, 5e-4, 2.5e-4, 1.25e-4),
     "rodas5": (2e-3, 1e-3, 5e-4, 2.5e-4),
 }
+
+
+def disc_error(U, V):
+    """Largest difference of the per-disc states (x, y, θ, ẋ, ẏ, θ̇: all but the work accumulators)."""
+    d = split_state(np.abs(U - V))
+    return max(part.max() for part in (d.x, d.y, d.theta, d.vx, d.vy, d.theta_rate))
 
 
 def fixed(method, h):
@@ -58,8 +65,9 @@ def rolling(paper_chain):
     fn = mt * d * whirl**2 - chain.lateral_stiffness.sum(axis=1)[0] * d
     rho0 = d + fn / chain.contact.stiffness
     u0 = np.zeros(dyn.state_size(2))
-    u0[0:2] = rho0
-    u0[8:10] = -whirl * rho0            # ẏ: backward along the tangent at angle 0
+    p = split_state(u0)
+    p.x[:] = rho0
+    p.vy[:] = -whirl * rho0             # ẏ: backward along the tangent at angle 0
     prob = dyn.make_problem(chain, 1.0)
     dyn.set_drive(prob.args, 0.0, 0.0, omega, ALPHA)
     ref = solve(prob, 0.0, u0, T, 10.0, SolverOptions("dopri5", rtol=1e-13, atol=1e-13))
@@ -80,7 +88,7 @@ def test_declared_order_on_smooth_contact(rolling, method):
         assert tr.status == 0
         assert tr.stats["accepted_steps"] == round(T / h) and tr.stats["rejected_steps"] == 0
         assert tr.stats["located_events"] == 0
-        errs.append(np.abs(tr.u - ref.u)[:, :12].max())
+        errs.append(disc_error(tr.u, ref.u))
     slope = np.polyfit(np.log(STEPS[method]), np.log(errs), 1)[0]
     assert p - 0.3 <= slope <= p + 0.8, (method, slope, errs)
     # and the last halving alone is not below the order either
@@ -102,7 +110,10 @@ def thrown_state():
     """Both discs thrown from the centre towards the wall, disc 1 spinning relative to
     the drive (as in test_core_energy)."""
     u = np.zeros(dyn.state_size(2))
-    u[6], u[7], u[8], u[9], u[10] = 0.05, -0.02, 0.04, 0.03, 0.3
+    p = split_state(u)
+    p.vx[:] = 0.05, -0.02
+    p.vy[:] = 0.04, 0.03
+    p.theta_rate[0] = 0.3
     return u
 
 
@@ -119,7 +130,7 @@ def _rk4_event_slope(prob, u0, ref, hs=(4e-4, 2e-4, 1e-4, 5e-5)):
     errs = []
     for h in hs:
         tr = solve(prob, 0.0, u0, 5.0, 100.0, SolverOptions("rk4", dt=h))
-        errs.append(np.abs(tr.u - ref.u)[:, :12].max())
+        errs.append(disc_error(tr.u, ref.u))
         assert tr.stats["located_events"] > 100
     return np.polyfit(np.log(hs), np.log(errs), 1)[0], errs
 

@@ -32,6 +32,7 @@ import pytest
 from drillwhirl.integrate.solve import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.chain import ContactLaw
+from drillwhirl.model.layout import split_state
 
 T_RUN = 1500.0
 T_FIT = 200.0
@@ -75,13 +76,14 @@ def test_unbalance_response_equals_linear_frequency_response(paper_chain, speed_
     assert tr.status == 0
     sel = tr.t >= T_RUN - T_FIT
     X = analytic_response(ch, omega)
-    Xx, Xy = fitted_response(tr.t[sel], tr.u[sel, 0:2], tr.u[sel, 2:4], omega)
+    p = split_state(tr.u[sel])
+    Xx, Xy = fitted_response(tr.t[sel], p.x, p.y, omega)
     for Xfit in (Xx, Xy):
         ratio = Xfit / X
         np.testing.assert_allclose(np.abs(ratio), 1.0, atol=TOL_AMP)
         np.testing.assert_allclose(np.angle(ratio), 0.0, atol=TOL_PHASE)
     # the torsion stays negligible (see module docstring): |θ| ≪ 1e-3 rad
-    assert np.abs(tr.u[sel, 4:6]).max() < 1e-6
+    assert np.abs(p.theta).max() < 1e-6
 
 
 @pytest.mark.parametrize("speed_hz", [0.1, 0.155, 0.3, 0.712])
@@ -101,8 +103,9 @@ def test_static_twist_from_unbalance_torque(paper_chain, speed_hz):
     X = analytic_response(ch, omega)
     tau = -ch.unbalance * omega**2 * np.imag(np.conj(X) * np.exp(1j * ch.phase))
     theta = np.linalg.solve(np.asarray(ch.torsional_stiffness), tau)
-    measured = tr.u[sel, 4:6].mean(axis=0)
+    twist = split_state(tr.u[sel]).theta
+    measured = twist.mean(axis=0)
     tol = 5 * np.abs(theta).max() + 1e-4
     np.testing.assert_allclose(measured, theta, rtol=tol)
     # and it is static: the fluctuation about the mean is far below the twist itself
-    assert np.all(tr.u[sel, 4:6].std(axis=0) < 1e-3 * np.abs(theta))
+    assert np.all(twist.std(axis=0) < 1e-3 * np.abs(theta))
