@@ -57,10 +57,11 @@ def _lu_factor(a, piv, m):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _blocks(t, u, f, hg, args, S, Bq, Ab, dfdt):
     """A, B_q and −hg B_v (into ``S``) of the velocity rows A(θ) v̇ = b(t, q, v), and
-    ∂f/∂t into ``dfdt`` (see :func:`wprep`)."""
+    ∂f/∂t into ``dfdt`` (see :func:`wprep`).  Inlined into :func:`wprep`: as a call it
+    cost rodas5 a few per cent (the argument bundle is passed member by member)."""
     tab, K, Kt, drive, mode = args
     n = tab.lateral_mass.size
     m = 3 * n
