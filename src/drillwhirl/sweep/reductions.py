@@ -1,8 +1,17 @@
-"""Per-step reductions of a speed step: what the runner keeps of each dwell (name, units,
-long_name), one value per disc."""
+"""Per-step reductions of a speed step: what the runner keeps of each dwell, one value per
+disc (:data:`STEP_VARS`: name, units, long_name), its spectra and its decimated series."""
 from __future__ import annotations
 
-__all__ = ["STEP_VARS"]
+import math
+
+import numpy as np
+
+from ..model.layout import split_state
+from ..spectrum.averaged import SpectrumOptions, averaged_spectra, peak_frequency
+
+__all__ = ["SERIES", "STEP_VARS", "count_onsets", "reduce_step", "saved_series"]
+
+TWO_PI = 2.0 * math.pi
 
 # per-step scalar quantities (name -> (units, long_name)); each has dims (step, disc)
 STEP_VARS = {
@@ -23,3 +32,72 @@ STEP_VARS = {
     "friction_power_max_w": ("W", "largest friction power F_t·V_rel over the step (never > 0)"),
     "contact_onsets": ("1", "number of contact onsets (impacts) in the analysed part"),
 }
+
+#: The decimated time series a run keeps (per sample: time, x, y, θ, ρ/δ, drive speed, step).
+SERIES = ("time", "x", "y", "theta", "rho", "speed", "step")
+
+
+def count_onsets(fn: np.ndarray) -> np.ndarray:
+    """Contact onsets per disc: samples where the wall force becomes positive."""
+    on = fn > 0
+    return np.sum(on[1:] & ~on[:-1], axis=0)
+
+
+def reduce_step(t: np.ndarray, U: np.ndarray, obs: dict, fs: float, spectrum: SpectrumOptions,
+                clearance: np.ndarray) -> tuple[dict, np.ndarray, np.ndarray]:
+    """The per-step reductions of one dwell (:data:`STEP_VARS`, one value per disc) and its
+    averaged spectra (one-sided of x, full of z), from the output samples ``t``, ``U`` and
+    their observations ``obs`` (:func:`drillwhirl.model.observe.observe`).  The first
+    ``spectrum.settle_fraction`` of the samples is transient and left out, except for the
+    friction power, which is checked over the whole step."""
+    n = clearance.size
+    n_keep = t.size
+    i0 = min(int(math.ceil(spectrum.settle_fraction * n_keep)), n_keep - 8)
+    sl = slice(max(i0, 0), n_keep)
+    parts = split_state(U)
+    xs, ys = parts.x[sl], parts.y[sl]
+    f1, ax, f2, az = averaged_spectra(xs, ys, fs, spectrum)
+    dmin = 2.0 * (f1[1] - f1[0])
+    pk = peak_frequency(f2, az, dmin)
+    pk1 = peak_frequency(f1, ax, dmin)
+    jz = [int(np.argmin(np.abs(f2 - p))) if np.isfinite(p) else 0 for p in pk]
+    rho = obs["rho"][sl]
+    fn = obs["fn"][sl]
+    incontact = fn > 0
+    ang = np.unwrap(np.arctan2(ys, xs), axis=0)
+    T_an = t[sl][-1] - t[sl][0]
+    whirl = (ang[-1] - ang[0]) / (TWO_PI * T_an) if T_an > 0 else np.full(n, np.nan)
+    n_in = incontact.sum(axis=0)
+    slip_sum = np.where(incontact, np.abs(obs["vrel"][sl]), 0.0).sum(axis=0)
+    slip_mean = np.where(n_in > 0, slip_sum / np.maximum(n_in, 1), np.nan)
+    spin = obs["spin"][sl] / TWO_PI
+    fpow = obs["ft"] * obs["vrel"]
+    row = {
+        "contact_fraction": incontact.mean(axis=0),
+        "peak_hz": pk,
+        "peak_onesided_hz": pk1,
+        "peak_amplitude_m": az[np.arange(n), jz],
+        "whirl_hz": whirl,
+        "rho_mean_over_clearance": rho.mean(axis=0) / clearance,
+        "rho_max_over_clearance": rho.max(axis=0) / clearance,
+        "rho_min_over_clearance": rho.min(axis=0) / clearance,
+        "max_normal_force_n": fn.max(axis=0),
+        "mean_normal_force_n": fn.mean(axis=0),
+        "slip_mean_m_per_s": slip_mean,
+        "spin_mean_hz": spin.mean(axis=0),
+        "spin_min_hz": spin.min(axis=0),
+        "spin_max_hz": spin.max(axis=0),
+        "friction_power_max_w": fpow.max(axis=0),
+        "contact_onsets": count_onsets(fn).astype(float),
+    }
+    return row, ax, az
+
+
+def saved_series(t: np.ndarray, U: np.ndarray, obs: dict, drive_rate: np.ndarray, decimation: int,
+                 clearance: np.ndarray, step: int) -> dict[str, np.ndarray]:
+    """Every ``decimation``-th output sample of the :data:`SERIES` kept in the result."""
+    sel = slice(decimation - 1, t.size, decimation)
+    parts = split_state(U)
+    return {"time": t[sel], "x": parts.x[sel], "y": parts.y[sel], "theta": parts.theta[sel],
+            "rho": obs["rho"][sel] / clearance, "speed": drive_rate[sel] / TWO_PI,
+            "step": np.full(t[sel].size, step, dtype=np.int64)}
