@@ -27,7 +27,8 @@ from ..model.chain import DiscChain
 from ..sweep.dataset import chain_parameters
 from ..sweep.options import RunOptions
 from ..sweep.programme import hold
-from ..sweep.runner import STEP_VARS, run_programme
+from ..sweep.reductions import STEP_VARS
+from ..sweep.runner import run_programme
 
 CELL_FORMAT = 1
 STATUS_OK, STATUS_DIVERGED = 0, 1
@@ -81,7 +82,7 @@ def make_task(i: int, j: int, speed_hz: float, value: float, chain: DiscChain, o
 def run_cell(task: CellTask) -> dict:
     """Run one cell (on whichever process calls it) and return its per-disc reductions.
 
-    Returns a dict with every :data:`~drillwhirl.sweep.runner.STEP_VARS` entry as an
+    Returns a dict with every :data:`~drillwhirl.sweep.reductions.STEP_VARS` entry as an
     array over the discs, ``status`` (0 ok, 1 diverged: values NaN), ``message``
     (the divergence, else ''), ``solver_steps``, ``key`` and ``wall_s`` (provenance).
     """

@@ -10,7 +10,7 @@ from .._version import __version__
 from ..model.chain import DiscChain
 from ..model.modes import lateral_modes
 from ..regime.classify import BACKWARD, add_regimes, regime_attrs, worst_regime
-from ..sweep.runner import STEP_VARS as SV
+from ..sweep.reductions import STEP_VARS as SV
 from .cells import STATUS_OK, CellTask
 from .spec import STRING_VARS, MapSpec
 

@@ -1,7 +1,7 @@
 """Whirl regimes of a disc from the per-step reductions of a run.
 
 The classification uses only quantities the sweep runner already reduces per speed step
-and disc (:data:`drillwhirl.sweep.runner.STEP_VARS`): the contact fraction, the mean
+and disc (:data:`drillwhirl.sweep.reductions.STEP_VARS`): the contact fraction, the mean
 orbital rate ``whirl_hz`` (signed), the mean slip speed in contact, the mean and minimum
 absolute spin, plus the drive speed and the disc's radius R and clearance δ.
 

@@ -5,7 +5,8 @@ from .dataset import build_dataset, chain_parameters
 from .options import RunOptions
 from .parallel import run_jobs
 from .programme import DIRECTIONS, SpeedStep, SweepSpec, hold, ramp, stepped
-from .runner import STEP_VARS, run_programme
+from .reductions import STEP_VARS
+from .runner import run_programme
 
 __all__ = ["DIRECTIONS", "STEP_VARS", "RunOptions", "SpeedStep", "SweepSpec", "build_dataset", "chain_parameters",
            "hold", "ramp", "run_jobs", "run_programme", "stepped"]

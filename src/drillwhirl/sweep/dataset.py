@@ -45,7 +45,7 @@ def chain_parameters(chain: DiscChain) -> dict:
 
 def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str = "",
                   case_attrs: dict | None = None) -> xr.Dataset:
-    """Assemble the Dataset from a :class:`~drillwhirl.sweep.runner.SweepState`."""
+    """Assemble the Dataset from a :class:`~drillwhirl.sweep.checkpoint.SweepState`."""
     n = chain.n
     ns = state.next_step
     f1, f2 = grids
