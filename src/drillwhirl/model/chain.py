@@ -74,6 +74,11 @@ class DiscChain(Validated):
     torsional_stiffness: np.ndarray = option("matrix", "N m/rad", "torsional stiffness matrix K_t (on θ)")
     contact: ContactLaw = field(default_factory=ContactLaw)
     names: tuple[str, ...] = option("names", doc="disc names (default 'disc 1', 'disc 2', ...)", default=())
+    force_x: np.ndarray = option("floats", "N", "constant lateral force on disc i along x (in an inclined hole: "
+                                 "its weight component toward the low side, +x; default 0)", default=None,
+                                 key="force_x_n", in_files=False)
+    force_y: np.ndarray = option("floats", "N", "constant lateral force on disc i along y (default 0)", default=None,
+                                 key="force_y_n", in_files=False)
 
     def _count(self) -> int:
         n = int(np.asarray(self.mass).size)
@@ -82,8 +87,14 @@ class DiscChain(Validated):
         return n
 
     def _check(self, where: str) -> None:
-        if self.phase is None:
-            object.__setattr__(self, "phase", np.zeros(self.n))
+        for name in ("phase", "force_x", "force_y"):
+            if getattr(self, name) is None:
+                object.__setattr__(self, name, np.zeros(self.n))
+
+    @property
+    def has_lateral_force(self) -> bool:
+        """True when some disc carries a constant lateral force (gravity in an inclined hole)."""
+        return bool(np.any(self.force_x != 0.0) or np.any(self.force_y != 0.0))
 
     @property
     def n(self) -> int:

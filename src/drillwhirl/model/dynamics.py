@@ -8,14 +8,16 @@ M̃_i = M_i + m_i and J̃_i = J_i + m_i e_i², per disc
     M̃ ÿ + ε cos a θ̈ = ε Ω² sin a − ε Ψ̈ cos a + F_y
     −ε sin a ẍ + ε cos a ÿ + J̃ θ̈ = −J̃ Ψ̈ + M_θ
 
-where F = −K x − c ẋ + wall force, M_θ = −K_t θ − c_t θ̇ + R F_t.  The 3×3 inertia block
+where F = F_c − K x − c ẋ + wall force, M_θ = −K_t θ − c_t θ̇ + R F_t, and F_c the constant
+lateral force of the disc (its weight component toward the low side in an inclined hole,
+zero in a vertical one).  The 3×3 inertia block
 is solved in closed form (its Schur complement J̃ − ε²/M̃ = J + m e² M/M̃ is > 0).
 
 State vector (length 6N+2, named by :func:`~drillwhirl.model.layout.split_state`):
 x(N), y(N), θ(N), ẋ(N), ẏ(N), θ̇(N), W_f, W_o, where W_f is the work done by friction and
 W_o the work of every other non-conservative force and of the drive, so that
 E(t) − E(0) = W_f + W_o holds exactly for the ODE (E = kinetic + lateral and torsional
-springs + wall spring).
+springs + wall spring − F_c·r, the constant force being conservative).
 
 The compiled functions take the :class:`~drillwhirl.model.layout.KernelArgs` built by
 :func:`pack`.  The drive angle is Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)² within a
@@ -89,8 +91,8 @@ def rhs(t, u, args, du):
         vx = u[o.vx + i]
         vy = u[o.vy + i]
         w = u[o.theta_rate + i]
-        fx = 0.0
-        fy = 0.0
+        fx = tab.force_x[i]      # the constant lateral force (0 in a vertical hole)
+        fy = tab.force_y[i]
         tq = 0.0
         for j in range(n):
             fx -= K[i, j] * u[o.x + j]

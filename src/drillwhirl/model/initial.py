@@ -1,7 +1,10 @@
 """Initial states of the disc chain.
 
-* ``quiescent``: every disc at rest at ``offset`` [m] from the borehole axis (along x,
-  0 by default), torsion θ = 0 and spinning with the drive (θ̇ = 0).
+* ``quiescent``: every disc at rest at its static equilibrium
+  (:func:`~drillwhirl.model.equilibrium.static_equilibrium`: the centre in a vertical
+  hole, lying on the low side where the lateral forces press it there), moved by
+  ``offset`` [m] (along the angle, 0 by default), torsion θ = 0 and spinning with the
+  drive (θ̇ = 0).
 * ``backward-whirl``: every disc on the wall (ρ = δ), rolling backwards without slip:
   orbit speed −(R/δ)·Ω·δ along the tangent, so V_rel = 0 at the start.
 """
@@ -13,6 +16,7 @@ import numpy as np
 
 from ..errors import InputError
 from .chain import DiscChain
+from .equilibrium import static_equilibrium
 from .layout import split_state, state_size
 
 KINDS = ("quiescent", "backward-whirl")
@@ -41,6 +45,10 @@ def initial_state(chain: DiscChain, speed_hz: float, kind: str = "quiescent", of
             raise InputError("initial.offset", offset, f"0 <= offset < clearance ({d.min():g} m)")
         p.x[:] = offset * c
         p.y[:] = offset * s
+        if chain.has_lateral_force:
+            eq = static_equilibrium(chain)
+            p.x[:] += eq.x
+            p.y[:] += eq.y
     elif kind == "backward-whirl":
         d = np.asarray(chain.clearance, dtype=float)
         R = np.asarray(chain.radius, dtype=float)

@@ -54,6 +54,8 @@ class DiscTable(NamedTuple):
     inv_lateral_mass: np.ndarray      # 1/M̃ [1/kg]
     inv_effective_inertia: np.ndarray  # 1/(J̃ − (m e)²/M̃) = 1/(J + m e² M/M̃) [1/(kg m²)]
     inv_slip_velocity: np.ndarray     # 1/V_0 [s/m]
+    force_x: np.ndarray               # constant lateral force F_x (gravity toward the low side) [N]
+    force_y: np.ndarray               # constant lateral force F_y [N]
 
 
 class Drive(NamedTuple):
@@ -181,6 +183,8 @@ def pack(chain, max_radius_factor: float | None = None) -> KernelArgs:
         inv_lateral_mass=1.0 / lateral_mass,
         inv_effective_inertia=1.0 / (torsional_inertia - unbalance ** 2 / lateral_mass),
         inv_slip_velocity=1.0 / slip_velocity,
+        force_x=_column(chain.force_x, n),
+        force_y=_column(chain.force_y, n),
     )
     drive = Drive(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
     return KernelArgs(table=table,

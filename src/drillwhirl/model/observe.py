@@ -72,7 +72,8 @@ def observe(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) 
 
 def energy(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) -> np.ndarray:
     """Mechanical energy E [J] per sample: kinetic (absolute) + lateral and torsional
-    springs + wall spring ½ k_s max(ρ−δ, 0)²."""
+    springs + wall spring ½ k_s max(ρ−δ, 0)² + the potential −F·r of the constant lateral
+    forces (gravity in an inclined hole)."""
     tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
     p = split_state(np.atleast_2d(U))
     x, y, th, vx, vy, w = p.x, p.y, p.theta, p.vx, p.vy, p.theta_rate
@@ -85,4 +86,5 @@ def energy(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) -
     rho = np.hypot(x, y)
     pen = np.where(tab.contact_on > 0, np.maximum(rho - tab.clearance, 0.0), 0.0)
     Vc = 0.5 * tab.contact_stiffness * pen**2
-    return T.sum(axis=1) + V + Vc.sum(axis=1)
+    Vg = -(x * tab.force_x + y * tab.force_y).sum(axis=1)
+    return T.sum(axis=1) + V + Vc.sum(axis=1) + Vg

@@ -6,8 +6,8 @@ The fastest linearised dynamics of the chain in contact are
 * the free lateral and torsional modes (imaginary axis);
 * the friction "damper" in rolling contact, a real eigenvalue
   λ_f = μ_d F_n / V_0 · (1/M̃ + R²/J_eff), J_eff = J + m e² M/M̃, with F_n estimated as
-  the centripetal force of rolling backward whirl at the top speed,
-  F_n ≈ M̃ δ (R/δ · 2π f_max)².
+  the centripetal force of rolling backward whirl at the top speed plus the constant
+  lateral force of the disc (gravity in an inclined hole), F_n ≈ M̃ δ (R/δ · 2π f_max)² + |F_c|.
 
 RK4 is stable for |h ω| < 2√2 on the imaginary axis and h λ < 2.785 on the negative
 real axis.  :func:`auto_time_step` takes the smallest of 0.7 × that limit, 1/6 of the
@@ -58,6 +58,8 @@ def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
     if chain.contact.enabled:
         wc = float(np.max(np.sqrt((chain.contact.stiffness + np.diag(K)) / mt)))
         fn = mt * d * (R / d * 2 * math.pi * max_speed_hz) ** 2
+        if chain.has_lateral_force:        # the wall also carries the constant lateral force
+            fn = fn + np.hypot(chain.force_x, chain.force_y)
         jeff = np.asarray(chain.polar_inertia) + chain.unbalance * np.asarray(chain.eccentricity) * np.asarray(chain.mass) / mt
         lam = float(np.max(chain.contact.friction * fn / chain.contact.slip_velocity * (1 / mt + R**2 / jeff)))
     else:

@@ -25,7 +25,7 @@ from .onset import contact_onsets
 __all__ = ["chain_from_parameters", "modal_outputs", "add_string_outputs"]
 
 _KEYS = ("mass", "eccentric_mass", "eccentricity", "phase", "polar_inertia", "lateral_damping",
-         "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness")
+         "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness", "force_x", "force_y")
 
 
 def chain_from_parameters(ds: xr.Dataset) -> DiscChain:

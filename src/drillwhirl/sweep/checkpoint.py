@@ -28,7 +28,8 @@ def config_hash(chain: DiscChain, steps, options: RunOptions, u0: np.ndarray) ->
     """SHA-256 of everything that decides a run's result (chain, steps, options, u0)."""
     h = hashlib.sha256()
     for k in ("mass", "eccentric_mass", "eccentricity", "phase", "polar_inertia", "lateral_damping",
-              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness"):
+              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness", "force_x",
+              "force_y"):
         h.update(np.ascontiguousarray(getattr(chain, k), dtype=np.float64).tobytes())
     h.update(json.dumps(asdict(chain.contact), sort_keys=True).encode())
     h.update(json.dumps([asdict(s) for s in steps], sort_keys=True).encode())

@@ -36,7 +36,8 @@ def chain_parameters(chain: DiscChain) -> dict:
     """The chain as a JSON-able dict (SI units)."""
     d = {}
     for k in ("mass", "eccentric_mass", "eccentricity", "phase", "polar_inertia", "lateral_damping",
-              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness"):
+              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness", "force_x",
+              "force_y"):
         d[k] = np.asarray(getattr(chain, k), dtype=float).tolist()
     d["contact"] = asdict(chain.contact)
     d["names"] = chain.disc_names()
