@@ -22,7 +22,8 @@ import time
 import numpy as np
 import scipy.linalg as sla
 
-from drillwhirl.beam import assemble, frequency_sweep, load_string
+from drillwhirl.beam import assemble, frequency_sweep
+from drillwhirl.case import load_string
 
 
 def _best(fn, repeat=5):

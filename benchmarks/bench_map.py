@@ -39,7 +39,8 @@ def _load() -> str:
 def part_a(tmp: str, repeats: int = 3) -> dict:
     from drillwhirl.case import load_case
     from drillwhirl.map import CellStore, MapSpec, build_tasks, compute_cells
-    from drillwhirl.map.run import _warm, open_client, warm_up
+    from drillwhirl.cluster import open_client
+    from drillwhirl.map.execute import _warm, warm_up
 
     spec = MapSpec(case=load_case("paper-two-disc"), speeds_hz=tuple(np.linspace(0.1, 0.24, 8)),
                    parameter="unbalance", values=tuple(np.linspace(0.5, 2.5, 5)), dwell_s=1000.0)
@@ -81,7 +82,7 @@ def part_a(tmp: str, repeats: int = 3) -> dict:
 def part_b(tmp: str, outdir: str | None) -> dict:
     from drillwhirl.case import load_case
     from drillwhirl.map import MapSpec, backward_speed_range, run_map
-    from drillwhirl.sweep.io import write_dataset
+    from drillwhirl.netcdf import write_dataset
 
     spec = MapSpec(case=load_case("paper-drillstring"), speeds_hz=tuple(np.linspace(0.005, 0.1, 20)),
                    parameter="hook_load", values=tuple(np.linspace(2.06e6, 3.5e6, 20)))

@@ -23,7 +23,7 @@ import warnings
 
 
 def _run(case, **over):
-    from drillwhirl.sweep.study import run_case_sweep
+    from drillwhirl.study import run_case_sweep
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

@@ -77,7 +77,7 @@ def part_a() -> None:
 def _jobs(tmp: str, dt_factor: float, steps_every: int = 1):
     from drillwhirl.case import load_case
     from drillwhirl.model.stability import auto_time_step
-    from drillwhirl.sweep.parallel import SweepJob
+    from drillwhirl.study import SweepJob
 
     ch = load_case("paper-two-disc").chain
     jobs = []
@@ -92,7 +92,7 @@ def _jobs(tmp: str, dt_factor: float, steps_every: int = 1):
 
 
 def summarise(path: str) -> dict:
-    from drillwhirl.sweep.io import open_dataset
+    from drillwhirl.netcdf import open_dataset
 
     ds = open_dataset(path)
     up = ds.direction.values == "up"
@@ -111,7 +111,8 @@ def summarise(path: str) -> dict:
 
 
 def part_b(convergence: bool, outdir: str | None) -> None:
-    from drillwhirl.sweep.parallel import run_jobs, run_sweep_job
+    from drillwhirl.study import run_sweep_job
+    from drillwhirl.sweep.parallel import run_jobs
 
     tmp = outdir or tempfile.mkdtemp(prefix="dw-bench-")
     factors = (1.0, 0.5) if convergence else (1.0,)

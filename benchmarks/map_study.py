@@ -32,7 +32,7 @@ import numpy as np
 def _map(spec, out, name, workers):
     from drillwhirl.map import cells_path, run_map
     from drillwhirl.plots.map import plot_map
-    from drillwhirl.sweep.io import write_dataset
+    from drillwhirl.netcdf import write_dataset
 
     path = os.path.join(out, f"{name}.nc")
     t0 = time.perf_counter()

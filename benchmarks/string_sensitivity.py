@@ -40,7 +40,7 @@ def linear_amplitude(chain, speed_hz: float) -> float:
 
 
 def run(case, label: str, run_over: dict | None = None, hook: float | None = None) -> dict:
-    from drillwhirl.sweep.study import case_chain, run_case_sweep
+    from drillwhirl.study import case_chain, run_case_sweep
 
     chain, _ = case_chain(case, hook_load_n=hook)
     with warnings.catch_warnings():
