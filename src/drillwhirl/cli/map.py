@@ -7,11 +7,13 @@ import json
 import logging
 
 import click
+import numpy as np
 
 from ..case import load_case
 from ..errors import InputError
 from ..map.analysis import backward_speed_range
 from ..map.params import PARAMETERS, parse_param_option, parse_speeds, parse_time, parse_values
+from ..map.predicted import predicted_map
 from ..map.run import cells_path, run_map
 from ..map.spec import MapSpec
 from ..map.spec import INITIAL_DEFAULT
@@ -21,6 +23,7 @@ from ..reduce.settings import StabiliserSettings
 from ..schema import choices, get_option
 from ..sweep.options import RunOptions
 from ..netcdf import write_dataset
+from ..regime.classify import BACKWARD
 from ..units import parse_quantity
 from .options import CaseOption, case_option, int_option, netcdf_out
 
@@ -43,10 +46,12 @@ from .options import CaseOption, case_option, int_option, netcdf_out
              help="Number of stabilisers of a string case (default 5).")
 @case_option("--excite-mode", EXCITE_MODE, help="Tune the unbalance to this lateral mode.")
 @case_option("--dt", get_option(SolverOptions, "dt"), help="Time step of rk4 (s); default: auto per cell.")
+@click.option("--predict-only", is_flag=True, help="Only the regimes predicted by theory (no simulation): "
+                                                     "a preview of 10^4 cells in seconds.")
 @click.option("--progress/--no-progress", default=True, help="Show a progress bar counting cells.")
 @click.option("--out", required=True, help="Map file (netCDF, .nc); finished cells are kept in OUT.cells/.")
 def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, scheduler, serial, hook_load, stabilisers,
-            excite_mode, dt, progress, out) -> None:
+            excite_mode, dt, predict_only, progress, out) -> None:
     """Compute a regime map over rotary speed × hook load (string cases) or × a case
     parameter, resuming from OUT.cells/ if it was interrupted."""
     outp = netcdf_out(out, "MAP.nc")
@@ -79,6 +84,16 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     spec = MapSpec(case=case, speeds_hz=tuple(float(v) for v in sp), parameter=p.name,
                    values=tuple(float(v) for v in values), dwell_s=dwell_s, initial=initial, hook_load_n=hook,
                    stabilisers=n_stab, excite_mode=mode, run={"dt_s": dt_s})
+    if predict_only:
+        if serial or n_workers is not None or scheduler:
+            raise InputError("--predict-only", True, "alone: the prediction runs in this process in seconds")
+        ds = predicted_map(spec)
+        write_dataset(ds, outp)
+        worst = ds["predicted_worst_regime"].values
+        n_bw = int(np.isin(worst, BACKWARD).sum())
+        click.echo(f"wrote {outp}: {sp.size} speeds x {values.size} {p.name} = {worst.size} predicted cells "
+                   f"({ds.attrs['method']}); {worst.size - n_bw} safe, {n_bw} with backward whirl")
+        return
     logging.getLogger("distributed").setLevel(logging.ERROR)    # the in-process scheduler's INFO lines
     cells = cells_path(outp)
     ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress)
@@ -88,6 +103,9 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
     click.echo(f"wrote {outp}: {sp.size} speeds x {values.size} {p.name} = {ds.attrs['n_cells']} cells "
                f"({prov['computed']} computed, {prov['reused']} reused, {prov.get('workers', 1)} worker(s)); "
                f"{n_safe} safe cells; cells kept in {cells}")
+    if "prediction_agree_fraction" in ds.attrs:
+        click.echo(f"theory agrees with the simulated regime in {ds.attrs['prediction_agree_fraction']:.0%} of the "
+                   f"cells")
     rng = backward_speed_range(ds)
     lo = rng["backward_lowest_speed_hz"].values
     if (lo == lo).any():

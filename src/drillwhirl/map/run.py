@@ -35,6 +35,7 @@ import xarray as xr
 from .cells import CellStore, CellTask
 from .dataset import map_dataset
 from .execute import compute_cells
+from .predicted import add_prediction
 from .spec import MapSpec, build_tasks
 
 __all__ = ["cells_path", "run_map"]
@@ -81,7 +82,8 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
                 if r is not None:
                     results[t.key] = r
         info["cell_wall_s"] = float(sum(r["wall_s"] for r in results.values()))
-        return map_dataset(spec, tasks, chains, results, case_attrs, info, variables)
+        ds = map_dataset(spec, tasks, chains, results, case_attrs, info, variables)
+        return add_prediction(ds, spec, chains) if spec.predict else ds
     finally:
         if tmp is not None:
             tmp.cleanup()

@@ -76,6 +76,9 @@ class MapSpec:
         None keeps the case's value).
     thresholds : RegimeThresholds
         Classifier thresholds.
+    predict : bool
+        Add the regimes predicted by theory (:mod:`drillwhirl.map.predicted`) beside the
+        simulated ones.
     """
 
     case: Case
@@ -90,6 +93,7 @@ class MapSpec:
     excite_mode: int | None = None
     run: dict = field(default_factory=dict)
     thresholds: RegimeThresholds = field(default_factory=RegimeThresholds)
+    predict: bool = True
 
     @property
     def param(self) -> MapParameter:

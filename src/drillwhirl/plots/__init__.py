@@ -9,14 +9,16 @@ matplotlib.use("Agg")
 
 from ..errors import InputError  # noqa: E402
 from .beam import plot_beam  # noqa: E402
-from .map import plot_map, plot_map_pair  # noqa: E402
+from .branches import plot_branches  # noqa: E402
+from .map import plot_map, plot_map_pair, plot_predicted  # noqa: E402
 from .sweep import plot_sweep  # noqa: E402
 
-__all__ = ["plot_beam", "plot_dataset", "plot_map", "plot_map_pair", "plot_sweep"]
+__all__ = ["plot_beam", "plot_branches", "plot_dataset", "plot_map", "plot_map_pair", "plot_predicted", "plot_sweep"]
 
 
-def plot_dataset(ds, outdir: Path) -> list[Path]:
-    """Dispatch on ``ds.attrs['drillwhirl_kind']`` and return the written PNG paths."""
+def plot_dataset(ds, outdir: Path, over=None) -> list[Path]:
+    """Dispatch on ``ds.attrs['drillwhirl_kind']`` and return the written PNG paths.
+    ``over``: a sweep Dataset whose points are drawn on a branches diagram."""
     kind = ds.attrs.get("drillwhirl_kind")
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -26,4 +28,8 @@ def plot_dataset(ds, outdir: Path) -> list[Path]:
         return plot_beam(ds, outdir)
     if kind == "map":
         return plot_map(ds, outdir)
-    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam or map)")
+    if kind == "predicted_map":
+        return plot_predicted(ds, outdir)
+    if kind == "branches":
+        return plot_branches(ds, outdir, sweep=over)
+    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam, map, predicted_map or branches)")

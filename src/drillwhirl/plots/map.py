@@ -21,7 +21,7 @@ from matplotlib.colors import BoundaryNorm, ListedColormap
 from matplotlib.patches import Patch
 
 from ..map.analysis import coexistence
-from ..regime.classify import CODES, DESCRIPTIONS
+from ..regime.classify import BACKWARD, CODES, DESCRIPTIONS
 
 REGIME_COLOURS = {
     -1: "#bdbdbd",   # undetermined
@@ -131,15 +131,21 @@ def _regime_panel(ax, ds, codes, label):
     ax.pcolormesh(xs_e, ys_e, codes.T, cmap=cmap, norm=norm)
     _guides(ax, ds, p, yv, xs_e, ys_e)
     _outline(ax, xs_e, ys_e, ds["safe"].transpose("speed", p).values.astype(bool))
+    if "predicted_worst_regime" in ds and "regime" in ds:      # theory beside the simulated cells
+        pred_bw = np.isin(ds["predicted_worst_regime"].transpose("speed", p).values, BACKWARD)
+        _outline(ax, xs_e, ys_e, pred_bw, color="#00bcd4", lw=1.4, ls="--")
     ax.set_title(label, fontsize=9)
     ax.set_xlabel("rotary speed (Hz)")
     ax.set_ylabel(ylabel)
 
 
-def _legend(fig, codes_present):
+def _legend(fig, codes_present, predicted: bool = False):
     handles = [Patch(facecolor=REGIME_COLOURS[c], edgecolor="0.4", label=DESCRIPTIONS[c]) for c in CODES
                if c in codes_present]
     handles.append(plt.Line2D([], [], color="k", lw=2, label="safe window (no backward whirl at any disc)"))
+    if predicted:
+        handles.append(plt.Line2D([], [], color="#00bcd4", lw=1.4, ls="--",
+                                  label="backward whirl predicted by theory (drillwhirl predict)"))
     handles.append(plt.Line2D([], [], color="k", ls="--", lw=0.8, label="lateral natural frequency f_n"))
     handles.append(plt.Line2D([], [], color="k", ls=":", lw=1.0, label="f_1 δ/R (rolling whirl at f_1)"))
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False, bbox_to_anchor=(0.5, 0.0))
@@ -159,7 +165,8 @@ def plot_regimes(ds, path: Path) -> Path:
         _regime_panel(axes.flat[d + 1], ds, reg[:, :, d], str(names[d]))
     for ax in list(axes.flat)[npan:]:
         ax.set_visible(False)
-    _legend(fig, set(np.unique(reg).tolist()) | set(np.unique(ds["worst_regime"].values).tolist()))
+    _legend(fig, set(np.unique(reg).tolist()) | set(np.unique(ds["worst_regime"].values).tolist()),
+            "predicted_worst_regime" in ds)
     fig.suptitle(f"Whirl regimes and the safe operating window — {_title(ds)}", y=1.0)
     fig.tight_layout(rect=(0, 0.75 / fig.get_size_inches()[1], 1, 0.97))
     return _save(fig, path)
@@ -197,6 +204,22 @@ def plot_quantities(ds, path: Path) -> Path:
     fig.suptitle(f"Map quantities (cyan: safe window) — {_title(ds)}")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def plot_predicted(ds, outdir: Path) -> list[Path]:
+    """The map predicted by theory alone (``map --predict-only``): the most harmful
+    predicted regime with the predicted safe window outlined."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    p = ds.attrs["parameter"]
+    worst = ds["predicted_worst_regime"].transpose("speed", p).values
+    fig, ax = plt.subplots(figsize=(6.0, 4.6))
+    _regime_panel(ax, ds, worst, "most harmful predicted regime over the discs")
+    _legend(fig, set(np.unique(worst).tolist()))
+    fig.suptitle(f"Predicted regimes (theory, no simulation) — {ds.attrs.get('case', '')}, start "
+                 f"{ds.attrs.get('initial', '')}", y=1.0)
+    fig.tight_layout(rect=(0, 0.75 / fig.get_size_inches()[1], 1, 0.97))
+    return [_save(fig, outdir / "map_predicted.png")]
 
 
 def plot_map(ds, outdir: Path) -> list[Path]:

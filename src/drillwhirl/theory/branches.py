@@ -124,6 +124,8 @@ def branches(chain: DiscChain, speeds_hz=None, lateral_force_n=None, whirl_point
     data["exists"] = (("branch_point",), cat["exists"], {
         "units": "1", "long_name": "the point satisfies its branch's physical conditions",
         "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "no yes"})
+    data["clearance_m"] = (("disc",), np.asarray(chain.clearance, float), {"units": "m", "long_name": "radial clearance"})
+    data["radius_m"] = (("disc",), np.asarray(chain.radius, float), {"units": "m", "long_name": "disc radius R"})
     data["stable"] = (("branch_point",), cat["stable"], {
         "units": "1", "long_name": "no eigenvalue of the Jacobian in the right half-plane",
         "flag_values": np.array([0, 1], dtype=np.int8), "flag_meanings": "unstable stable"})
