@@ -116,7 +116,8 @@ def test_screen_input_errors(paper_chain):
         predicted_regime([paper_chain, load_case("paper-drillstring").chain if False else paper_chain.with_(
             mass=np.ones(3), eccentric_mass=np.zeros(3), eccentricity=np.zeros(3), phase=np.zeros(3),
             polar_inertia=np.ones(3), lateral_damping=np.ones(3), torsional_damping=np.ones(3), radius=np.ones(3),
-            clearance=np.ones(3), lateral_stiffness=np.eye(3), torsional_stiffness=np.eye(3), names=())], [0.1])
+            clearance=np.ones(3), lateral_stiffness=np.eye(3), torsional_stiffness=np.eye(3), names=(),
+            force_x=np.zeros(3), force_y=np.zeros(3))], [0.1])
     with pytest.raises(InputError, match="criteria.capture_overshoot"):
         ScreenCriteria(capture_overshoot=-1)
     with pytest.raises(InputError, match="values"):
