@@ -32,6 +32,7 @@ OILFIELD_DEFINITIONS = (
     "revolutions_per_minute = hertz / 60 = rpm",        # rotary speed: 1 rpm = 1/60 rev/s
     "pound_mass = pound = lbm",                          # mass: 0.45359237 kg
     "pounds_per_gallon = pound / gallon = ppg",          # mud weight, lbm per US gallon
+    "pounds_per_foot = pound / foot = ppf",              # nominal weight of tubulars, lbm per ft
     "specific_gravity = 1000 * kilogram / meter ** 3 = sg",  # density against water
 )
 
@@ -43,6 +44,8 @@ _EXAMPLES = {
     "s": "a time in s, min or h (e.g. 500, 500 s, 2 min)",
     "kg/m^3": "a density in kg/m^3, ppg, sg or g/cm^3 (e.g. 1200, 10 ppg, 1.2 sg)",
     "kg/m": "a mass per length in kg/m or lbm/ft (e.g. 151.8, 102 lbm/ft)",
+    "kg/m or N/m": "a mass per length in kg/m, lbm/ft or ppf (e.g. 151.8, 102 lbm/ft, 102 ppf) or a weight per "
+                   "length in N/m or lbf/ft (e.g. 1489 N/m, 102 lbf/ft; divided by g = 9.80665 m/s^2)",
     "N/m": "a weight per length or stiffness in N/m or lbf/ft (e.g. 1489, 102 lbf/ft)",
     "Pa": "a pressure or modulus in Pa, GPa or psi (e.g. 207e9, 207 GPa, 30e6 psi)",
     "kg": "a mass in kg or lbm (e.g. 1000, 2200 lbm)",

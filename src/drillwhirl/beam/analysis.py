@@ -55,6 +55,8 @@ from scipy.optimize import brentq
 
 from ..errors import InputError
 from .assembly import Parts, assemble_parts
+from .band_eigen import banded_lowest
+from .banded import dense_to_band
 from .meshing import Mesh, mesh as make_mesh
 from .string import DrillString
 from .axial import string_weight
@@ -169,11 +171,14 @@ def frequency_sweep(
         Pre-assembled matrices (reused across calls).
     vectors : bool
         Also return mode vectors.
-    solver : {"auto", "subset", "batched"}
+    solver : {"auto", "subset", "batched", "banded"}
         ``"subset"``: per hook load, LAPACK ``syevr`` for the first ``n_modes``
         eigenpairs only of the transformed matrix; ``"batched"``: one stacked
         ``numpy.linalg.eigh`` over all hook loads (all eigenpairs).  ``"auto"``:
         subset when ``4 n_modes < n_free`` (measured faster there), else batched.
+        ``"banded"``: the banded solver of long assemblies
+        (:func:`~drillwhirl.beam.band_eigen.banded_lowest`) on the banded pencil
+        :math:`(K(H), M)` -- the same solver the BHA analyses use, for cross-checks.
     chunk : int
         Hook loads per batched ``eigh`` call (bounds memory).
 
@@ -221,8 +226,15 @@ def frequency_sweep(
             else:
                 ev = np.linalg.eigvalsh(c)
             w2[s:s + chunk] = ev[:, :n_modes]
+    elif solver == "banded":
+        mb = dense_to_band(m, 3)
+        for i, hh in enumerate(h):
+            ev, q = banded_lowest(dense_to_band(a + hh * b, 3), mb, n_modes, vectors=vectors)
+            w2[i] = ev
+            if vectors:
+                vec[i][parts.free_dofs] = q
     else:
-        raise InputError("solver", solver, "one of auto, subset, batched")
+        raise InputError("solver", solver, "one of auto, subset, batched, banded")
     return StringModes(hook_load_n=h, omega2=w2, frequency_hz=signed_frequency_hz(w2),
                  vectors=vec, parts=parts)
 

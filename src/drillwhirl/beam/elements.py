@@ -39,6 +39,9 @@ __all__ = [
     "geometric_matrix_exact",
     "geometric_matrix",
     "GEOMETRIC_CHOICES",
+    "uniform_load_vector",
+    "bar_stiffness_matrix",
+    "bar_mass_matrix",
 ]
 
 #: Accepted names of the geometric-stiffness formulation (``exact`` is the default).
@@ -248,3 +251,69 @@ def geometric_matrix(
     if kind == "averaged":
         return geometric_matrix_averaged(force_1, force_2, length)
     raise ValueError(f"unknown geometric stiffness kind {kind!r}")
+
+
+def uniform_load_vector(q: ArrayLike, length: ArrayLike) -> NDArray[np.float64]:
+    r"""Consistent nodal load of a uniform lateral load :math:`q` (N/m) on a Hermite element.
+
+    .. math::
+
+        f_e = \int_0^l q\,N\,\mathrm{d}z = q\,l\,\Bigl[\tfrac12,\ \tfrac{l}{12},\ \tfrac12,\
+        -\tfrac{l}{12}\Bigr]^\mathsf{T}
+
+    (forces in N on :math:`w`, moments in N m on :math:`\theta`).  With it, nodal deflections
+    of a uniform beam are exact (e.g. the mid-span sag :math:`5qL^4/384EI`).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+    """
+    q = np.asarray(q, dtype=float)[..., None]
+    l = np.asarray(length, dtype=float)[..., None]
+    one = np.ones_like(l)
+    return q * l * np.concatenate([0.5 * one, l / 12.0, 0.5 * one, -l / 12.0], axis=-1)
+
+
+def bar_stiffness_matrix(stiffness: ArrayLike, length: ArrayLike) -> NDArray[np.float64]:
+    r"""Two-node bar element (axial or torsional), linear shape functions.
+
+    .. math::
+
+        K_e = \frac{EA}{l}\begin{bmatrix} 1 & -1 \\ -1 & 1 \end{bmatrix}
+
+    Parameters
+    ----------
+    stiffness : array_like
+        :math:`EA` (N) for axial motion, :math:`GJ` (N m²) for torsion.
+    length : array_like
+        Element length :math:`l` (m).
+    """
+    l = _l(length)
+    c = np.asarray(stiffness, dtype=float)[..., None, None] / l
+    return c * np.array([[1.0, -1.0], [-1.0, 1.0]])
+
+
+def bar_mass_matrix(inertia: ArrayLike, length: ArrayLike) -> NDArray[np.float64]:
+    r"""Consistent mass of the two-node bar element.
+
+    .. math::
+
+        M_e = \frac{\mu\,l}{6}\begin{bmatrix} 2 & 1 \\ 1 & 2 \end{bmatrix}
+
+    Parameters
+    ----------
+    inertia : array_like
+        :math:`\mu`: mass per length (kg/m) for axial motion, polar mass moment of inertia
+        per length :math:`\rho J` (kg m) for torsion.
+    length : array_like
+        Element length :math:`l` (m).
+
+    Notes
+    -----
+    The frequencies of a uniform bar converge from above as :math:`O(h^2)`: for the
+    fixed--free bar, :math:`f_k^h/f_k - 1 \approx (k_w h)^2/24`,
+    :math:`k_w = (2k-1)\pi/2L`.
+    """
+    l = _l(length)
+    c = np.asarray(inertia, dtype=float)[..., None, None] * l / 6.0
+    return c * np.array([[2.0, 1.0], [1.0, 2.0]])
