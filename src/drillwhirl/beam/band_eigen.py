@@ -33,6 +33,7 @@ from __future__ import annotations
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.linalg.lapack as lapack
 from numpy.typing import NDArray
 from scipy.sparse.linalg import LinearOperator, eigsh
 
@@ -109,8 +110,7 @@ def banded_lowest(a_band: NDArray[np.float64], b_band: NDArray[np.float64], k: i
         w, y = (res, None) if not vectors else res
     else:
         sigma, c = _shift_below(a, b)
-        op = LinearOperator((n, n), matvec=lambda x: sla.cho_solve_banded((c, False), x, check_finite=False),
-                            dtype=float)
+        op = LinearOperator((n, n), matvec=lambda x: lapack.dpbtrs(c, x)[0], dtype=float)
         mop = LinearOperator((n, n), matvec=lambda x: band_matvec(b, np.ravel(x)), dtype=float)
         kop = LinearOperator((n, n), matvec=lambda x: band_matvec(a, np.ravel(x)), dtype=float)
         v0 = np.cos(np.linspace(0.0, 3.0, n)) + 1.0          # fixed start: reproducible

@@ -24,10 +24,11 @@ matrices; :func:`band_to_dense` converts for cross-checks.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["free_numbering", "assemble_banded", "band_to_dense", "dense_to_band", "band_matvec", "band_scale",
-           "band_fix"]
+           "band_fix", "band_general"]
 
 
 def free_numbering(keep: ArrayLike) -> NDArray[np.int64]:
@@ -96,14 +97,22 @@ def dense_to_band(a: NDArray[np.float64], kd: int) -> NDArray[np.float64]:
     return ab
 
 
-def band_matvec(ab: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
-    """:math:`y = A x` for symmetric ``A`` in upper banded storage."""
+@njit(cache=True)
+def _matvec(ab, x, y):
     kd = ab.shape[0] - 1
-    y = ab[kd] * x
-    for off in range(1, kd + 1):
-        a = ab[kd - off, off:]          # A[j - off, j]
-        y[:-off] += a * x[off:]
-        y[off:] += a * x[:-off]
+    n = ab.shape[1]
+    for j in range(n):
+        y[j] += ab[kd, j] * x[j]
+        for off in range(1, min(kd, j) + 1):
+            a = ab[kd - off, j]                 # A[j - off, j]
+            y[j - off] += a * x[j]
+            y[j] += a * x[j - off]
+
+
+def band_matvec(ab: NDArray[np.float64], x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """:math:`y = A x` for symmetric ``A`` in upper banded storage (compiled loop)."""
+    y = np.zeros(ab.shape[1])
+    _matvec(np.ascontiguousarray(ab, dtype=float), np.ascontiguousarray(x, dtype=float), y)
     return y
 
 
@@ -128,4 +137,16 @@ def band_fix(ab: NDArray[np.float64], fixed: NDArray[np.bool_]) -> NDArray[np.fl
     for off in range(1, kd + 1):
         hit = fixed[:-off] | fixed[off:]            # entry (j - off, j)
         out[kd - off, off:][hit] = 0.0
+    return out
+
+
+def band_general(ab: NDArray[np.float64]) -> NDArray[np.float64]:
+    """General band storage ``(2 kd + 1, n)`` of the symmetric matrix in upper storage ``ab``
+    (the layout of :func:`scipy.linalg.solve_banded` with ``(l, u) = (kd, kd)``), for
+    indefinite systems (LU with partial pivoting)."""
+    kd, n = ab.shape[0] - 1, ab.shape[1]
+    out = np.zeros((2 * kd + 1, n))
+    out[:kd + 1] = ab
+    for o in range(1, kd + 1):
+        out[kd + o, :n - o] = ab[kd - o, o:]
     return out

@@ -37,7 +37,8 @@ from .elements import (
     uniform_load_vector,
 )
 
-__all__ = ["ElementBeam", "LateralBands", "lateral_bands", "lateral_load", "bar_bands", "lateral_fixed_dofs"]
+__all__ = ["ElementBeam", "LateralParts", "LateralBands", "lateral_parts", "lateral_element_stiffness",
+           "lateral_bands", "lateral_forces", "lateral_load", "bar_bands", "lateral_fixed_dofs"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -107,28 +108,71 @@ def lateral_fixed_dofs(n_nodes: int, nodes_w: ArrayLike = (), nodes_theta: Array
     return fixed
 
 
-def lateral_bands(beam: ElementBeam, axial_force: ArrayLike, fixed: NDArray[np.bool_], *,
-                  with_mass: bool = True) -> LateralBands:
+@dataclass(frozen=True, eq=False)
+class LateralParts:
+    r"""Element matrices of a beam that do not depend on its axial force.
+
+    The consistent geometric stiffness is linear in the nodal forces,
+    :math:`K_g = N_1 G_1 + N_2 G_2` (:func:`~drillwhirl.beam.elements.geometric_matrix_exact`
+    with unit forces), so the element stiffness at any axial-force profile is
+    :math:`K_e + N_1 G_1 + N_2 G_2`: no element matrix is rebuilt in a sweep.
+    """
+
+    beam: ElementBeam
+    ke: NDArray[np.float64]
+    g1: NDArray[np.float64]
+    g2: NDArray[np.float64]
+    me: NDArray[np.float64]
+
+
+def lateral_parts(beam: ElementBeam) -> LateralParts:
+    """Bending, geometric (per unit nodal force) and mass element matrices of ``beam``."""
+    le = beam.element_length
+    one, zero = np.ones_like(le), np.zeros_like(le)
+    return LateralParts(beam=beam, ke=stiffness_matrix(beam.ei, le), g1=geometric_matrix_exact(one, zero, le),
+                        g2=geometric_matrix_exact(zero, one, le), me=mass_matrix(beam.lateral_mass, le))
+
+
+def lateral_element_stiffness(parts: LateralParts, axial_force: ArrayLike) -> NDArray[np.float64]:
+    r""":math:`K_e + N_1 G_1 + N_2 G_2` of every element (N/m ...) for the nodal axial force
+    :math:`N` (N, tension positive)."""
+    n = np.asarray(axial_force, dtype=float)
+    return parts.ke + n[:-1, None, None] * parts.g1 + n[1:, None, None] * parts.g2
+
+
+def lateral_bands(beam: ElementBeam | LateralParts, axial_force: ArrayLike, fixed: NDArray[np.bool_], *,
+                  with_mass: bool = True, element_stiffness: NDArray[np.float64] | None = None) -> LateralBands:
     r"""Banded :math:`K_e + K_g(N)` and :math:`M` of ``beam`` on the DOFs not ``fixed``.
 
     Parameters
     ----------
-    beam : ElementBeam
+    beam : ElementBeam or LateralParts
+        The beam, or its element matrices (:func:`lateral_parts`, reused in sweeps).
     axial_force : array_like (n_nodes,)
         Axial force :math:`N` at the nodes (N, tension positive); linear inside elements.
     fixed : ndarray of bool (2 n_nodes,)
         Lateral DOFs held at zero (:func:`lateral_fixed_dofs`).
     with_mass : bool
         Also assemble :math:`M` (else an empty array).
+    element_stiffness : ndarray (n_elements, 4, 4), optional
+        The element stiffness already computed for this ``axial_force``.
     """
-    le = beam.element_length
-    n = np.asarray(axial_force, dtype=float)
-    ke = stiffness_matrix(beam.ei, le) + geometric_matrix_exact(n[:-1], n[1:], le)
+    parts = beam if isinstance(beam, LateralParts) else lateral_parts(beam)
+    ke = lateral_element_stiffness(parts, axial_force) if element_stiffness is None else element_stiffness
     num = free_numbering(~np.asarray(fixed, dtype=bool))
-    dofs = beam.element_dofs
+    dofs = parts.beam.element_dofs
     k = assemble_banded(ke, dofs, num)
-    m = assemble_banded(mass_matrix(beam.lateral_mass, le), dofs, num) if with_mass else np.empty((0, 0))
+    m = assemble_banded(parts.me, dofs, num) if with_mass else np.empty((0, 0))
     return LateralBands(K=k, M=m, numbering=num)
+
+
+def lateral_forces(beam: ElementBeam, element_stiffness: NDArray[np.float64], u: NDArray[np.float64]) -> NDArray:
+    """Internal nodal forces :math:`K u` on all lateral DOFs, element by element (N, N m)."""
+    dofs = beam.element_dofs
+    fe = np.einsum("eab,eb->ea", element_stiffness, u[dofs])
+    out = np.zeros(2 * beam.n_nodes)
+    np.add.at(out, dofs, fe)
+    return out
 
 
 def lateral_load(beam: ElementBeam, q: ArrayLike) -> NDArray[np.float64]:

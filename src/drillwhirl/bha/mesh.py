@@ -10,9 +10,12 @@ critical-speed analysis puts its support).  Joint ends are always nodes; the ele
 are the joint's (:mod:`drillwhirl.bha.loads`).
 
 Wall gap of a node: the radial clearance :math:`(D_{hole} - D_c)/2` of its joint, with
-:math:`D_c` the diameter touching the wall (``blade_od`` at the bit and the stabilisers,
-``od`` elsewhere); a node shared by two joints takes the smaller gap (the larger diameter
-reaches the wall first) and is attributed to that joint.
+:math:`D_c` the diameter touching the wall (``blade_od`` at the stabilisers, ``od``
+elsewhere); a node shared by two joints takes the smaller gap (the larger diameter reaches
+the wall first) and is attributed to that joint.  **The bit acts at** :math:`z = 0`: its
+gauge is where its lateral condition (``[model] bit``) holds it on the hole axis, and the
+rest of its length is a short body of diameter ``od`` (so a full-gauge bit does not turn a
+pinned bit into a clamped one).
 """
 from __future__ import annotations
 
@@ -151,7 +154,8 @@ def bha_beam(bha: Bha) -> BhaBeam:
     per = np.array([[c.bending_stiffness, c.axial_stiffness, c.torsional_stiffness,
                      lateral_mass_per_length(c, rho, ca), axial_mass_per_length(c, rho), c.polar_inertia_per_length,
                      buoyed_weight_per_length(c, rho)] for c in (j.spec for j in js)])[e_arr]
-    gaps = np.array([j.clearance_m for j in js])
+    hole = bha.well.hole_diameter
+    gaps = np.array([0.5 * (hole - j.spec.od) if j.kind == "bit" else j.clearance_m for j in js])
     lower = np.r_[e_arr[0], e_arr]                       # joint below (or at) each node
     upper = np.r_[e_arr, e_arr[-1]]                      # joint above (or at) each node
     take_upper = gaps[upper] < gaps[lower]

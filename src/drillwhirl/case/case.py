@@ -6,7 +6,9 @@ A case has a model and study settings:
   ``[torsional_stiffness]``, :mod:`drillwhirl.case.tables`) -- the two-disc paper model is
   the preset ``paper-two-disc``; or a **drill string** (``[string]``, reduced onto
   stabilisers with ``[stabilisers]``, ``[whirl]`` and ``hook_load_n``) -- the preset
-  ``paper-drillstring``;
+  ``paper-drillstring``; or a **bottom-hole assembly** in its hole (``[well]``,
+  ``[operation]``, ``[model]``, ``[[components]]``, :mod:`drillwhirl.bha`; values with
+  units) -- the presets ``bha-*``;
 * ``[contact]``: wall stiffness, dashpot, friction μ_d and regularisation V_0
   (:class:`~drillwhirl.contact.wall.ContactLaw`);
 * ``[excitation]``: optional ``excite_mode`` (mode tuning);
@@ -23,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..beam.string import DrillString, string_from_table
+from ..bha.bha import BHA_KEYS, Bha, bha_from_table
 from ..contact.wall import ContactLaw
 from ..errors import InputError
 from ..model.chain import DiscChain
@@ -44,8 +47,11 @@ EXCITE_MODE = Option("int", "1", "lateral mode excited alone by the unbalance", 
 HOOK_LOAD = Option("float", "N", "hook load of the string study (--hook-load overrides)", default=None,
                    key="hook_load_n")
 TOP_KEYS = ("name", "description", "discs", "lateral_stiffness", "torsional_stiffness", "contact", "excitation",
-            "sweep", "run", "string", "stabilisers", "whirl", "map", "hook_load_n")
-CASE_KINDS = ("chain", "string")
+            "sweep", "run", "string", "stabilisers", "whirl", "map", "hook_load_n",
+            "well", "operation", "model", "components")
+CASE_KINDS = ("chain", "string", "bha")
+#: Tables that make a case a BHA case.
+BHA_TABLES = tuple(k for k in BHA_KEYS if k not in ("name", "description"))
 
 
 @dataclass(frozen=True)
@@ -54,7 +60,8 @@ class Case:
     provenance and for patches).
 
     ``chain`` is the disc chain of a chain case (tuned to ``excite_mode``) and None for a
-    string case until it is reduced (:func:`drillwhirl.study.case_chain`).
+    string case until it is reduced (:func:`drillwhirl.study.case_chain`) and for a BHA
+    case (``bha``: :class:`~drillwhirl.bha.bha.Bha`).
     """
 
     name: str
@@ -68,11 +75,14 @@ class Case:
     stabilisers: StabiliserSettings | None = None
     whirl: WhirlSettings | None = None
     hook_load_n: float | None = None
+    bha: Bha | None = None
     source: str = ""
     table: dict = field(default_factory=dict, repr=False)
 
     @property
     def kind(self) -> str:
+        if self.bha is not None:
+            return "bha"
         return "string" if self.string is not None else "chain"
 
     def contact_source(self) -> dict[str, str]:
@@ -103,6 +113,12 @@ def load_string(name_or_path: str | Path) -> DrillString:
 def case_from_table(table: dict, source: str = "") -> Case:
     """Validate a parsed TOML case."""
     check_keys(table, TOP_KEYS, "case")
+    if any(k in table for k in BHA_TABLES):
+        named = {"name": Path(source).stem if source and not source.startswith("preset ") else
+                 source.removeprefix("preset ") or "bha", **table}
+        bha = bha_from_table(named, source)
+        return Case(name=bha.name, description=bha.description, chain=None, contact=ContactLaw(), excite_mode=None,
+                    sweep=SweepSpec(), run=RunOptions(), bha=bha, source=source, table=table)
     name = table.get("name", Path(source).stem if source else "case")
     if not isinstance(name, str):
         raise InputError("name", name, "a string")

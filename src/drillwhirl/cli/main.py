@@ -12,7 +12,7 @@ import warnings
 import click
 
 from ..errors import DrillwhirlError, DrillwhirlWarning
-from . import beam, core, plot, reduce, reproduce
+from . import beam, bha, core, plot, reduce, reproduce
 from . import map as map_cmd
 
 
@@ -39,7 +39,7 @@ def main() -> None:
     """Drillstring-borehole whirl: modes, sweeps, spectra, FE string, maps, reproduction."""
 
 
-for _mod in (core, beam, plot, reduce, map_cmd, reproduce):
+for _mod in (core, beam, plot, reduce, map_cmd, reproduce, bha):
     for _cmd in _mod.COMMANDS:
         main.add_command(_cmd)
 

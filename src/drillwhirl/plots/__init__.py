@@ -9,10 +9,11 @@ matplotlib.use("Agg")
 
 from ..errors import InputError  # noqa: E402
 from .beam import plot_beam  # noqa: E402
+from .critical import plot_critical  # noqa: E402
 from .map import plot_map, plot_map_pair  # noqa: E402
 from .sweep import plot_sweep  # noqa: E402
 
-__all__ = ["plot_beam", "plot_dataset", "plot_map", "plot_map_pair", "plot_sweep"]
+__all__ = ["plot_beam", "plot_critical", "plot_dataset", "plot_map", "plot_map_pair", "plot_sweep"]
 
 
 def plot_dataset(ds, outdir: Path) -> list[Path]:
@@ -26,4 +27,6 @@ def plot_dataset(ds, outdir: Path) -> list[Path]:
         return plot_beam(ds, outdir)
     if kind == "map":
         return plot_map(ds, outdir)
-    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam or map)")
+    if kind == "critical":
+        return plot_critical(ds, outdir)
+    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam, map or critical)")
