@@ -6,12 +6,13 @@ SI units ("8.5 in", "30ft", "102 lbm/ft", "10 ppg", "1.2 sg", "25 klbf", "2.5deg
 converted by pint through :func:`drillwhirl.units.to_si` (the oilfield units are defined
 there, once).
 
-**Rounding.** A converted value is rounded to 15 significant digits (a double holds 15.95):
-pint's chain of factors leaves the last bit to chance (``"8.5 in"`` -> 0.21589999999999998),
-and the low bending frequencies of a long finely meshed assembly amplify a one-bit change
-of its data to ~1e-8 (the assembled stiffness is conditioned like :math:`(L/l)^4`).  After
-rounding, ``"8.5 in"`` and ``0.2159`` are the same number, and a BHA written in field units
-and the same BHA written in SI give the same results.
+**Rounding.** Every dimensional value -- converted from a unit or given as a plain number --
+is rounded to 15 significant digits (a double holds 15.95): pint's chain of factors leaves
+the last bit to chance (``"8.5 in"`` -> 0.21589999999999998), and the low bending
+frequencies of a long finely meshed assembly amplify a one-bit change of its data to ~1e-8
+(the assembled stiffness is conditioned like :math:`(L/l)^4`).  After rounding, ``"8.5 in"``
+and ``0.2159`` (or ``0.21589999999999998``) are the same number, and a BHA written in field
+units and the same BHA written in SI give the same results to the last bit.
 
 **Linear weight.** The field's "ppf" is a mass per length (lbm/ft); some tables give a
 weight per length (lbf/ft, N/m).  :func:`linear_mass` accepts either, by dimension: a
@@ -43,8 +44,7 @@ def round_si(x: float) -> float:
 def quantity(value: Any, units: str, field: str) -> float:
     """``value`` (a number in ``units``, or a string with a unit) in ``units``, rounded
     (see the module docstring); :class:`InputError` naming ``field`` otherwise."""
-    x = to_si(value, units, field)
-    return round_si(x) if isinstance(value, str) else x
+    return round_si(to_si(value, units, field))
 
 
 def linear_mass(value: Any, field: str) -> float:
@@ -61,15 +61,15 @@ def linear_mass(value: Any, field: str) -> float:
 
 
 class FieldUnits(Validated):
-    """Mixin: options declared with ``strings=True`` convert their strings with
-    :func:`quantity` (rounded) before the schema's checks; ``linear_weight`` with
-    :func:`linear_mass`."""
+    """Mixin: options declared with ``strings=True`` convert their values with
+    :func:`quantity` (strings with a unit and plain numbers alike, rounded) before the
+    schema's checks; ``linear_weight`` with :func:`linear_mass`."""
 
     def __post_init__(self) -> None:
         where = self._where()
         for o in options(self):
             v = getattr(self, o.name)
-            if not (o.strings and isinstance(v, str)):
+            if not o.strings or v is None or isinstance(v, bool) or not isinstance(v, (str, int, float)):
                 continue
             path = f"{where}.{o.file_key}" if where else o.file_key
             x = linear_mass(v, path) if o.name == "linear_weight" else quantity(v, o.units, path)

@@ -148,7 +148,7 @@ def critical_speeds_cmd(case_name, weight_on_bit, inclination, rpm, margin, tric
     """Critical rotary speeds of the BHA about its static state (lateral 1x and blade pass,
     axial 3x for tricone bits, torsional 1x) and the safe rpm windows."""
     outp = None if out is None else netcdf_out(out, "CRITICAL.nc")
-    rng, m = check_rpm_range(_rpm_range(rpm), margin, "--rpm")
+    rng, m = check_rpm_range(_rpm_range(rpm), margin, "--rpm", "--margin")
     n_modes = int_option(modes, "--modes", 1)
     b = load_bha(case_name).at(None, inclination, fields=_FIELDS)
     wobs = _wob_values(weight_on_bit, b)

@@ -19,6 +19,7 @@ warm-starts each static solve from the previous contact set.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Sequence
 
 import numpy as np
@@ -27,7 +28,7 @@ from ..bha.bha import Bha
 from ..errors import InputError
 from ..statics.solve import StaticsModel, solve_state, statics_model
 from ..statics.state import StaticState
-from .modes import Modes, axial_modes, lateral_modes, torsional_modes
+from .modes import Modes, axial_modes, buckling_weight_on_bit, lateral_modes, torsional_modes
 from .orders import Excitation, excitations
 from .speeds import critical_rpm_table, safe_windows
 
@@ -76,6 +77,11 @@ class CriticalSpeeds:
         """A lateral mode with :math:`\\omega^2 \\le 0` (buckled with these supports)."""
         return bool(np.any(self.lateral.omega2 <= 0))
 
+    @cached_property
+    def buckling_weight_on_bit(self) -> float:
+        """Weight on bit (N) at which the BHA buckles with this state's supports."""
+        return buckling_weight_on_bit(self.state, self.convention)
+
     def to_dict(self) -> dict:
         """What ``drillwhirl critical-speeds --json`` prints."""
         z = self.state.z_nodes
@@ -90,6 +96,7 @@ class CriticalSpeeds:
             "axial_hz": self.axial.frequency_hz.tolist(),
             "torsional_hz": self.torsional.frequency_hz.tolist(),
             "buckled": self.buckled,
+            "buckling_weight_on_bit_n": self.buckling_weight_on_bit,
             "excitations": [{"kind": e.motion, "order": e.order, "source": e.source} for e in self.excitations],
             "rpm_range": list(self.rpm_range),
             "margin": self.margin,
@@ -100,14 +107,15 @@ class CriticalSpeeds:
         }
 
 
-def check_rpm_range(rpm: Sequence[float], margin: float, field: str = "rpm") -> tuple[tuple[float, float], float]:
+def check_rpm_range(rpm: Sequence[float], margin: float, field: str = "rpm",
+                    margin_field: str = "margin") -> tuple[tuple[float, float], float]:
     """Validated (rpm range, margin)."""
     lo, hi = (float(x) for x in rpm)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0.0 <= lo < hi):
         raise InputError(field, f"{lo:g}:{hi:g}", "LO:HI with 0 <= LO < HI rpm (e.g. 40:220)")
     m = float(margin)
     if not (np.isfinite(m) and 0.0 <= m < 1.0):
-        raise InputError("margin", margin, "a relative margin 0 <= m < 1 (e.g. 0.1 for 10 %)")
+        raise InputError(margin_field, margin, "a relative margin 0 <= m < 1 (e.g. 0.1 for 10 %)")
     return (lo, hi), m
 
 

@@ -31,11 +31,12 @@ from numpy.typing import NDArray
 
 from ..beam.analysis import signed_frequency_hz
 from ..beam.band_eigen import banded_lowest
+from ..beam.banded import assemble_banded, free_numbering
 from ..beam.profile import bar_bands, lateral_bands
 from ..bha.mesh import BhaBeam
 from ..statics.state import StaticState
 
-__all__ = ["Modes", "lateral_supports", "lateral_modes", "axial_modes", "torsional_modes"]
+__all__ = ["Modes", "lateral_supports", "lateral_modes", "buckling_weight_on_bit", "axial_modes", "torsional_modes"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,7 +71,7 @@ def lateral_supports(state: StaticState, convention: str) -> NDArray[np.int64]:
 
 
 def _lowest(k_band, m_band, n_min: int, lam_cover: float | None, vectors: bool, k0: int | None = None):
-    """Lowest eigenpairs: at least ``n_min``, and all up to ``lam_cover`` (rad²/s²).
+    r"""Lowest eigenpairs: at least ``n_min``, and all up to ``lam_cover`` (rad²/s²).
 
     ``k0`` is a first guess of how many that is (e.g. the count at the previous weight on
     bit); if the highest eigenvalue found is still below ``lam_cover``, the count is
@@ -118,6 +119,27 @@ def lateral_modes(state: StaticState, convention: str = "supports", n_min: int =
     if v is not None:
         shapes = _normalised(bands.expand(v, 2 * state.beam.n_nodes)[0::2])
     return Modes(kind="lateral", omega2=w, frequency_hz=signed_frequency_hz(w), shapes=shapes, supports=sup)
+
+
+def buckling_weight_on_bit(state: StaticState, convention: str = "supports") -> float:
+    r"""The weight on bit (N) at which the BHA, with the supports of ``state``, buckles.
+
+    The axial force is :math:`N = N_w - \mathrm{WOB}` with :math:`N_w = \coslpha\,W_b(z)`,
+    so :math:`K(\mathrm{WOB}) = A - \mathrm{WOB}\,B` with :math:`A = K_e + K_g(N_w)` and
+    :math:`B = K_g(1)` (positive definite once a support fixes a deflection), and the
+    buckling weight on bit is the lowest eigenvalue of :math:`A v = \mu B v`.  Negative
+    means buckled under its own weight alone.
+    """
+    sup = lateral_supports(state, convention)
+    fixed = state.fixed.copy()
+    fixed[2 * sup] = True
+    parts = state.parts
+    nw = state.axial_force + state.weight_on_bit
+    num = free_numbering(~fixed)
+    dofs = parts.beam.element_dofs
+    a = assemble_banded(parts.ke + nw[:-1, None, None] * parts.g1 + nw[1:, None, None] * parts.g2, dofs, num)
+    b = assemble_banded(parts.g1 + parts.g2, dofs, num)
+    return float(banded_lowest(a, b, 1)[0][0])
 
 
 def _bar(kind: str, beam: BhaBeam, stiffness, inertia, fixed_node: int, n_min: int, f_cover_hz, vectors) -> Modes:
