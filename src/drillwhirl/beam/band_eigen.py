@@ -114,7 +114,8 @@ def banded_lowest(a_band: NDArray[np.float64], b_band: NDArray[np.float64], k: i
         mop = LinearOperator((n, n), matvec=lambda x: band_matvec(b, np.ravel(x)), dtype=float)
         kop = LinearOperator((n, n), matvec=lambda x: band_matvec(a, np.ravel(x)), dtype=float)
         v0 = np.cos(np.linspace(0.0, 3.0, n)) + 1.0          # fixed start: reproducible
-        out = eigsh(kop, k=k, M=mop, sigma=sigma, OPinv=op, which="LM", v0=v0, tol=0.0,
+        ncv = min(n, max(2 * k + 1, 20) if k < 30 else k + k // 2 + 4)   # measured: fewer restarts than 2k+1
+        out = eigsh(kop, k=k, M=mop, sigma=sigma, OPinv=op, which="LM", v0=v0, tol=0.0, ncv=ncv,
                     return_eigenvectors=vectors)
         w, y = (out, None) if not vectors else out
         order = np.argsort(w)

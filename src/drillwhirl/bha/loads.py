@@ -44,8 +44,8 @@ from numpy.typing import ArrayLike, NDArray
 from .components import Component
 from .fields import G_N
 
-__all__ = ["cos_deg", "sin_deg", "air_weight_per_length", "buoyed_weight_per_length", "lateral_mass_per_length", "axial_mass_per_length",
-           "buoyed_weight_below", "axial_force", "neutral_point"]
+__all__ = ["cos_deg", "sin_deg", "air_weight_per_length", "buoyed_weight_per_length", "lateral_mass_per_length",
+           "axial_mass_per_length", "buoyed_weight_below", "axial_force", "neutral_point"]
 
 
 def cos_deg(angle_deg: float) -> float:

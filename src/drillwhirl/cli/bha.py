@@ -133,7 +133,8 @@ def statics(case_name: str, weight_on_bit, inclination, as_json: bool) -> None:
 @click.option("--weight-on-bit", default=None,
               help="Weight on bit, or START:STOP:COUNT for a sweep (N or with a unit, e.g. 5klbf:40klbf:36).")
 @click.option("--inclination", default=None, help="Hole inclination (degrees or with a unit).")
-@click.option("--rpm", default=None, help=f"Rotary-speed range LO:HI in rpm (default {DEFAULT_RPM[0]:g}:{DEFAULT_RPM[1]:g}).")
+@click.option("--rpm", default=None,
+              help=f"Rotary-speed range LO:HI in rpm (default {DEFAULT_RPM[0]:g}:{DEFAULT_RPM[1]:g}).")
 @click.option("--margin", default=0.1, show_default=True, type=float,
               help="Relative distance of a safe speed from every critical speed.")
 @click.option("--tricone/--no-tricone", default=None, help="Roller-cone bit: add the axial 3x excitation "

@@ -12,8 +12,9 @@ softens) and the consistent mass of the lateral mass per length (steel, the mud 
 * ``stabilisers = "contact"``: only the nodes the statics puts on the wall.
 
 A node pressed on the wall keeps touching it in a small vibration: linearised, the
-one-sided contact is a support (the bit's body included, should it touch).  A negative :math:`\omega^2` (reported as a negative frequency) means the assembly is
-buckled with those supports.
+one-sided contact is a support (the bit's body included, should it touch).  A negative
+:math:`\omega^2` (reported as a negative frequency) means the assembly is buckled with those
+supports.
 
 **Axial** (bars, :math:`EA`, steel plus the mud inside): the bit stands on the rock
 (:math:`u = 0` at :math:`z = 0`) and the top hangs from the hook, a constant force: free.
