@@ -94,9 +94,9 @@ def test_an_inclined_bha_lying_on_the_wall_is_stiffer_than_the_same_bha_free():
 
 def test_handbook_single_span_critical_speed():
     """Pinned steel span in air: rpm = 33,055 sqrt(OD^2 + ID^2)/L^2 (L ft, OD/ID in).  The
-    constant is 60 pi/8 sqrt(E/rho) in field units: 33,077 for E = 207 GPa and
-    rho = 7850 kg/m^3 (the handbook's 30e6 psi and 490 lb/ft^3 give 33,055), so the FE is
-    0.07 % above the handbook."""
+    constant is 60 pi/8 sqrt(E/rho) in field units: 33,080 for E = 207 GPa and
+    rho = 7850 kg/m^3, so the FE (discretisation error 4e-7) is 0.076 % above the handbook's
+    33,055 (which corresponds to E/rho = 2.633e7 m^2/s^2: 30e6 psi with 490.4 lb/ft^3)."""
     out = []
     for od, id_, l_ft in ((6.5, 2.8125, 30.0), (8.0, 2.8125, 40.0), (5.0, 4.276, 31.0), (2.375, 1.995, 31.0),
                           (5.5, 4.778, 31.0)):
@@ -108,7 +108,7 @@ def test_handbook_single_span_critical_speed():
         out.append(rpm_fe / rpm_hb - 1)
         exact = 60 * math.pi / 8 * math.sqrt(E / RHO) * 0.0254 / 0.3048**2 * math.sqrt(od**2 + id_**2) / l_ft**2
         assert rpm_fe == pytest.approx(exact, rel=1e-6)
-    assert all(abs(d - 6.67e-4) < 1e-4 for d in out), out
+    assert all(abs(d - 7.56e-4) < 5e-6 for d in out), out
     # drill-pipe joint tables (31 ft span): 2-3/8 in -> 110 rpm, 5-1/2 in -> 260 rpm, +-15 %
     assert 33055 * math.sqrt(2.375**2 + 1.995**2) / 31**2 == pytest.approx(110, rel=0.15)
     assert 33055 * math.sqrt(5.5**2 + 4.778**2) / 31**2 == pytest.approx(260, rel=0.15)

@@ -5,8 +5,9 @@ friction at the stabilisers, speed run-up/run-down with waterfall spectra, and a
 finite-element drillstring whose bending stiffness depends on hook load and self-weight.
 
 The user API, in the order of a study: load a case, look at its modes, run a speed
-programme, map the regimes over speed and a parameter, and the finite-element string with
-its reduction onto stabilisers.  Everything is SI inside (Hz for speeds); results are
+programme, map the regimes over speed and a parameter, the finite-element string with
+its reduction onto stabilisers, and the user's own BHA (statics with wall contact,
+critical rotary speeds).  Everything is SI inside (Hz for speeds); results are
 xarray Datasets written to netCDF.
 
 >>> import drillwhirl as dw
@@ -21,6 +22,9 @@ xarray Datasets written to netCDF.
 >>> string = dw.load_string("paper-drillstring")
 >>> round(dw.min_hook_load(string) / 1e6, 3)
 2.051
+>>> bha = dw.load_case("bha-12.25in-tangent").bha
+>>> [w["rpm"] > 0 for w in dw.critical_speeds(bha, rpm=(40, 220)).critical][:2]
+[True, True]
 """
 from ._numba_cache import configure as _configure_numba_cache
 from ._version import __version__
@@ -29,8 +33,11 @@ _configure_numba_cache()
 
 from .beam import DrillString, Section, StringModes, beam_dataset, frequency_sweep, min_hook_load  # noqa: E402
 from .beam import natural_frequencies  # noqa: E402
+from .bha import Bha, Component, ModelSettings, Operation, Well, bha_from_table, bha_summary  # noqa: E402
 from .case import Case, case_from_table, load_case, load_string, preset_names  # noqa: E402
 from .contact.wall import ContactLaw  # noqa: E402
+from .critical import CriticalSpeeds, critical_speeds, critical_sweep  # noqa: E402
+from .critical.dataset import critical_dataset  # noqa: E402
 from .errors import DivergenceError, DrillwhirlError, DrillwhirlWarning, InputError, StabilityError  # noqa: E402
 from .integrate.solve import SolverOptions  # noqa: E402
 from .map import MapSpec, run_map  # noqa: E402
@@ -40,6 +47,7 @@ from .netcdf import open_dataset, write_dataset  # noqa: E402
 from .reduce import StringReduction, chain_from_reduction, reduce_string  # noqa: E402
 from .regime import RegimeThresholds, regimes  # noqa: E402
 from .spectrum.averaged import SpectrumOptions  # noqa: E402
+from .statics import StaticState, solve_statics, statics_sweep  # noqa: E402
 from .study import case_chain, reduced_chain, run_case_sweep, sweep_spec  # noqa: E402
 from .sweep.options import RunOptions  # noqa: E402
 from .sweep.programme import SpeedStep, SweepSpec, hold, ramp, stepped  # noqa: E402
@@ -60,6 +68,9 @@ __all__ = [
     # the finite-element string and its reduction
     "DrillString", "Section", "StringModes", "beam_dataset", "frequency_sweep", "min_hook_load",
     "natural_frequencies", "StringReduction", "chain_from_reduction", "reduce_string", "reduced_chain",
+    # your own BHA: statics with wall contact and critical speeds
+    "Bha", "Component", "ModelSettings", "Operation", "Well", "bha_from_table", "bha_summary", "StaticState",
+    "solve_statics", "statics_sweep", "CriticalSpeeds", "critical_speeds", "critical_sweep", "critical_dataset",
     # result files and errors
     "open_dataset", "write_dataset", "DivergenceError", "DrillwhirlError", "DrillwhirlWarning", "InputError",
     "StabilityError",
