@@ -2,6 +2,7 @@
 neutral point equal their closed forms; the presets load and show."""
 import json
 import math
+import tomllib
 from decimal import Decimal
 
 import numpy as np
@@ -162,7 +163,7 @@ def test_presets_load_validate_and_show_with_comments():
         assert {"bit", "stabiliser", "collar", "mwd", "jar", "hwdp", "pipe"} <= kinds
         r = runner.invoke(main, ["case", "show", name])
         assert r.exit_code == 0 and "# " in r.stdout and "[[components]]" in r.stdout
-        again = case_from_table(__import__("tomllib").loads(r.stdout), "shown")
+        again = case_from_table(tomllib.loads(r.stdout), "shown")
         assert again.bha.buoyed_weight == c.bha.buoyed_weight
         r = runner.invoke(main, ["bha", name, "--json"])
         assert r.exit_code == 0, r.output

@@ -114,9 +114,8 @@ def case_from_table(table: dict, source: str = "") -> Case:
     """Validate a parsed TOML case."""
     check_keys(table, TOP_KEYS, "case")
     if any(k in table for k in BHA_TABLES):
-        named = {"name": Path(source).stem if source and not source.startswith("preset ") else
-                 source.removeprefix("preset ") or "bha", **table}
-        bha = bha_from_table(named, source)
+        default = source.removeprefix("preset ") if source.startswith("preset ") else Path(source).stem or "bha"
+        bha = bha_from_table({"name": default, **table}, source)
         return Case(name=bha.name, description=bha.description, chain=None, contact=ContactLaw(), excite_mode=None,
                     sweep=SweepSpec(), run=RunOptions(), bha=bha, source=source, table=table)
     name = table.get("name", Path(source).stem if source else "case")
