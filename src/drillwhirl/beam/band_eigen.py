@@ -19,10 +19,10 @@ Method
    :math:`O(n k_d)` (the factor is computed once, :math:`O(n k_d^2)`).  The start vector is
    fixed, so equal inputs give equal outputs bit for bit.
 
-Tiny problems (fewer than :data:`DENSE_BELOW` DOFs, or a third of the modes or more wanted)
-go to the dense LAPACK solver (:func:`scipy.linalg.eigh` with ``subset_by_index``), the
-reference the tests compare with (measured: the Lanczos route is already faster from about
-100 DOFs).
+Tiny problems (fewer than :data:`DENSE_BELOW` DOFs, or all modes wanted) go to the dense
+LAPACK solver (:func:`scipy.linalg.eigh` with ``subset_by_index``), the reference the tests
+compare with (measured: the Lanczos route is faster from about 100 DOFs, even for a third of
+the modes).
 
 Accuracy: the lowest eigenvalues come out to about :math:`\varepsilon\,\lambda_{\max}`
 absolutely, with :math:`\lambda_{\max}` the stiffest element's eigenvalue -- the
@@ -104,7 +104,7 @@ def banded_lowest(a_band: NDArray[np.float64], b_band: NDArray[np.float64], k: i
         raise np.linalg.LinAlgError("B is not positive definite (non-positive diagonal)")
     s = 1.0 / np.sqrt(bd)
     a, b = band_scale(a_band, s), band_scale(b_band, s)
-    if n < DENSE_BELOW or k >= n // 3:
+    if n < DENSE_BELOW or k >= n - 1:
         res = sla.eigh(band_to_dense(a), band_to_dense(b), subset_by_index=[0, k - 1], eigvals_only=not vectors,
                        check_finite=False)
         w, y = (res, None) if not vectors else res

@@ -76,8 +76,9 @@ def _lowest(k_band, m_band, n_min: int, lam_cover: float | None, vectors: bool, 
 
     ``k0`` is a first guess of how many that is (e.g. the count at the previous weight on
     bit); if the highest eigenvalue found is still below ``lam_cover``, the count is
-    extrapolated as for a string (:math:`\lambda_k \propto k^2`, generous for bending,
-    where :math:`\lambda_k \propto k^4`) and the solve repeated."""
+    extrapolated between the laws of a string (:math:`\lambda_k \propto k^2`) and a beam
+    (:math:`\lambda_k \propto k^4`), :math:`k' = 1.2\,k\,(\lambda_c/\lambda_k)^{0.35}`, and the
+    solve repeated."""
     n = k_band.shape[1]
     k = min(max(1, n_min, k0 or 0), n)
     while True:
@@ -85,7 +86,7 @@ def _lowest(k_band, m_band, n_min: int, lam_cover: float | None, vectors: bool, 
         if lam_cover is None or k >= n or w[-1] > lam_cover:
             break
         top = w[-1]
-        guess = int(np.ceil(1.2 * k * np.sqrt(lam_cover / top))) if top > 0 else 2 * k
+        guess = int(np.ceil(1.2 * k * (lam_cover / top) ** 0.35)) if top > 0 else 2 * k
         k = min(max(2 * k, guess), n)
     if lam_cover is not None and w.size > n_min:
         keep = max(n_min, int(np.searchsorted(w, lam_cover, side="right")))
