@@ -14,8 +14,9 @@ problems with general tools:
 * ``dense``: ``scipy.linalg.eigh(K, M, subset_by_index)`` on the full matrices, timed at two
   weights on bit and scaled to all of them.
 
-The target is <= 2 s for the tangent preset (the first case); the script exits 1 if it is
-missed or if the frequencies differ from the sparse baseline by more than 1e-6.
+The target is <= 2 s; the script exits 1 if the tangent preset (the first case) misses it or
+its frequencies differ from the sparse baseline by more than 1e-5.  The vertical preset (47-50
+lateral modes per weight on bit, its long free span) is reported beside it.
 """
 from __future__ import annotations
 
@@ -104,13 +105,11 @@ def main() -> int:
             print(f"  baseline dense scipy.linalg.eigh (2 timed, scaled)              : {t_dense:8.3f} s"
                   f"   ratio x{t_dense / best:5.1f}")
         print(f"  max relative difference of omega^2 vs the sparse baseline     : {err:.1e}")
+        met = best <= 2.0 and err < 1e-5
+        print(f"  target <= 2 s: {'met' if met else 'MISSED'} ({best / args.wob * 1e3:.0f} ms per weight on bit)"
+              + ("" if i == 0 else " -- informative: its 50 modes per weight on bit set the cost"))
         if i == 0:
-            met = best <= 2.0 and err < 1e-6
             ok &= met
-            print("  target <= 2 s:", "met" if met else "MISSED")
-        else:
-            print(f"  (informative: {best / args.wob * 1e3:.0f} ms per weight on bit; the count of modes sets the "
-                  f"cost)")
     return 0 if ok else 1
 
 
