@@ -10,10 +10,12 @@ matplotlib.use("Agg")
 from ..errors import InputError  # noqa: E402
 from .beam import plot_beam  # noqa: E402
 from .branches import plot_branches  # noqa: E402
+from .critical import plot_critical  # noqa: E402
 from .map import plot_map, plot_map_pair, plot_predicted  # noqa: E402
 from .sweep import plot_sweep  # noqa: E402
 
-__all__ = ["plot_beam", "plot_branches", "plot_dataset", "plot_map", "plot_map_pair", "plot_predicted", "plot_sweep"]
+__all__ = ["plot_beam", "plot_branches", "plot_critical", "plot_dataset", "plot_map", "plot_map_pair", "plot_predicted",
+           "plot_sweep"]
 
 
 def plot_dataset(ds, outdir: Path, over=None) -> list[Path]:
@@ -32,4 +34,7 @@ def plot_dataset(ds, outdir: Path, over=None) -> list[Path]:
         return plot_predicted(ds, outdir)
     if kind == "branches":
         return plot_branches(ds, outdir, sweep=over)
-    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam, map, predicted_map or branches)")
+    if kind == "critical":
+        return plot_critical(ds, outdir)
+    raise InputError("FILE", kind, "a drillwhirl result (drillwhirl_kind = sweep, beam, map, predicted_map, branches "
+                     "or critical)")

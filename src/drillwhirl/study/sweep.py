@@ -26,6 +26,9 @@ def case_chain(case: Case, excite_mode: int | None = None, hook_load_n: float | 
     """The disc chain of a case (reduced from the string for string cases) and attrs
     describing how it was obtained."""
     attrs: dict = {}
+    if case.kind == "bha":
+        raise InputError("CASE", case.name, "a disc-chain or drill-string case: a BHA case has no whirl chain yet "
+                         "(use drillwhirl bha, statics or critical-speeds)")
     if case.kind == "string":
         chain, attrs = reduced_chain(case, hook_load_n=hook_load_n, stabilisers=stabilisers)
     else:
