@@ -9,7 +9,7 @@ import pytest
 
 from drillwhirl.bha import bha_from_table
 from drillwhirl.case import load_case
-from drillwhirl.critical import axial_modes, critical_speeds, lateral_modes, torsional_modes
+from drillwhirl.critical import bha_axial_modes, critical_speeds, bha_lateral_modes, bha_torsional_modes
 from drillwhirl.critical.modes import buckling_weight_on_bit
 from drillwhirl.statics import solve_state, solve_statics, statics_model
 
@@ -37,14 +37,14 @@ def test_no_axial_load_gives_the_pinned_span_frequency():
     # horizontal, wall out of reach: no axial force at all
     st = solve_statics(span(L, inclination=90.0))
     assert not st.contacts() and np.all(st.axial_force == 0)
-    f = lateral_modes(st, "contact", 3).frequency_hz
+    f = bha_lateral_modes(st, "contact", 3).frequency_hz
     assert f[0] == pytest.approx(f0, rel=1e-6)                    # Hermite error with 20 elements: 4e-7
     assert f[1] == pytest.approx(4 * f0, rel=1e-5) and f[2] == pytest.approx(9 * f0, rel=1e-4)
     # vertical: the axial force from self-weight and WOB = W/2 has zero mean over the span,
     # so the first-order (Rayleigh) change of f1 vanishes; what is left is second order
     b = span(L)
     st = solve_statics(b, b.buoyed_weight / 2)
-    assert lateral_modes(st, "contact", 1).frequency_hz[0] == pytest.approx(f0, rel=1e-5)
+    assert bha_lateral_modes(st, "contact", 1).frequency_hz[0] == pytest.approx(f0, rel=1e-5)
 
 
 def test_frequency_falls_like_sqrt_1_minus_P_over_PE_and_vanishes_at_buckling():
@@ -60,7 +60,7 @@ def test_frequency_falls_like_sqrt_1_minus_P_over_PE_and_vanishes_at_buckling():
     for frac in (0.0, 0.2, 0.5, 0.8, 0.95):
         p = frac * p_e                                            # beyond the span's own weight: pushed from above
         st = solve_state(model, p, 0.0)
-        f = lateral_modes(st, "contact", 1).frequency_hz[0]
+        f = bha_lateral_modes(st, "contact", 1).frequency_hz[0]
         lo = f0**2 * (1 - p / p_e)
         hi = f0**2 * (1 - (p - w * L / 2) / p_e)
         assert lo * (1 - 1e-7) <= f**2 <= hi * (1 + 1e-6), (frac, lo, f**2, hi)
@@ -71,11 +71,11 @@ def test_frequency_falls_like_sqrt_1_minus_P_over_PE_and_vanishes_at_buckling():
     p_cr = buckling_weight_on_bit(st, "contact")
     assert p_e <= p_cr <= p_e + w * L / 2
     assert p_cr == pytest.approx(p_e + w * L / 2, rel=2e-3)       # Rayleigh's estimate, nearly exact here
-    f_just_below = lateral_modes(solve_state(model, p_cr * (1 - 1e-6), 0.0), "contact", 1).frequency_hz[0]
+    f_just_below = bha_lateral_modes(solve_state(model, p_cr * (1 - 1e-6), 0.0), "contact", 1).frequency_hz[0]
     assert 0 < f_just_below < 2e-3 * f0                           # f ~ sqrt(P_cr - P): zero at buckling
     above = solve_state(model, p_cr * 1.01, 0.0)                  # the straight span is unstable: it
     assert above.contacts() and above.method.endswith("curvature")   # buckles into the wall, which holds it
-    assert lateral_modes(above, "contact", 1).omega2[0] > 0
+    assert bha_lateral_modes(above, "contact", 1).omega2[0] > 0
 
 
 def test_an_inclined_bha_lying_on_the_wall_is_stiffer_than_the_same_bha_free():
@@ -83,12 +83,12 @@ def test_an_inclined_bha_lying_on_the_wall_is_stiffer_than_the_same_bha_free():
     b = dataclasses.replace(b, model=dataclasses.replace(b.model, stabilisers="contact"))
     st = solve_statics(b)
     assert len(st.contacts()) > 10
-    on_wall = lateral_modes(st, "contact", 8).frequency_hz
-    free = lateral_modes(dataclasses.replace(st, side=np.zeros_like(st.side)), "contact", 8).frequency_hz
+    on_wall = bha_lateral_modes(st, "contact", 8).frequency_hz
+    free = bha_lateral_modes(dataclasses.replace(st, side=np.zeros_like(st.side)), "contact", 8).frequency_hz
     assert np.all(on_wall > free)                                 # constraints raise every frequency
     assert on_wall[0] > 2 * free[0]
     # the default convention adds the stabilisers that are off the wall
-    sup = lateral_modes(st, "supports", 8).frequency_hz
+    sup = bha_lateral_modes(st, "supports", 8).frequency_hz
     assert np.all(sup >= on_wall * (1 - 1e-12))
 
 
@@ -103,7 +103,7 @@ def test_handbook_single_span_critical_speed():
         L = l_ft * 0.3048
         st = solve_statics(span(L, od * 0.0254, id_ * 0.0254, hole=(od + 12) * 0.0254, inclination=90.0))
         assert not st.contacts()                                  # in air, off the wall, no axial load
-        rpm_fe = 60 * lateral_modes(st, "contact", 1).frequency_hz[0]
+        rpm_fe = 60 * bha_lateral_modes(st, "contact", 1).frequency_hz[0]
         rpm_hb = 33055 * math.sqrt(od**2 + id_**2) / l_ft**2
         out.append(rpm_fe / rpm_hb - 1)
         exact = 60 * math.pi / 8 * math.sqrt(E / RHO) * 0.0254 / 0.3048**2 * math.sqrt(od**2 + id_**2) / l_ft**2
@@ -121,8 +121,8 @@ def test_uniform_bar_axial_and_torsional_fixed_free(length, element):
     k = np.arange(1, 5)
     c_ax = math.sqrt(E / RHO)
     c_to = math.sqrt(G / RHO)
-    ax = axial_modes(st.beam, 4).frequency_hz
-    to = torsional_modes(st.beam, 4).frequency_hz
+    ax = bha_axial_modes(st.beam, 4).frequency_hz
+    to = bha_torsional_modes(st.beam, 4).frequency_hz
     exact_ax = (2 * k - 1) * c_ax / (4 * length)
     exact_to = (2 * k - 1) * c_to / (4 * length)
     h = element

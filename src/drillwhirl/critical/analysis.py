@@ -2,7 +2,7 @@ r"""The critical-speed analysis of a BHA: statics with wall contact, then modes 
 
 For one weight on bit: (1) the static state in the inclined hole
 (:func:`drillwhirl.statics.solve_state`); (2) lateral modes about it with the support
-convention of ``[model] stabilisers`` (:func:`~drillwhirl.critical.modes.lateral_modes`),
+convention of ``[model] stabilisers`` (:func:`~drillwhirl.critical.modes.bha_lateral_modes`),
 axial and torsional modes of the same assembly; (3) critical speeds for every excitation
 (:mod:`~drillwhirl.critical.orders`) and the safe windows of the rpm range
 (:mod:`~drillwhirl.critical.speeds`).
@@ -28,7 +28,7 @@ from ..bha.bha import Bha
 from ..errors import InputError
 from ..statics.solve import StaticsModel, solve_state, statics_model
 from ..statics.state import StaticState
-from .modes import Modes, axial_modes, buckling_weight_on_bit, lateral_modes, torsional_modes
+from .modes import BhaModes, bha_axial_modes, buckling_weight_on_bit, bha_lateral_modes, bha_torsional_modes
 from .orders import Excitation, excitations
 from .speeds import critical_rpm_table, safe_windows
 
@@ -45,9 +45,9 @@ class CriticalSpeeds:
     bha: Bha
     state: StaticState
     convention: str
-    lateral: Modes
-    axial: Modes
-    torsional: Modes
+    lateral: BhaModes
+    axial: BhaModes
+    torsional: BhaModes
     excitations: tuple[Excitation, ...]
     rpm_range: tuple[float, float]
     margin: float
@@ -137,15 +137,15 @@ class _Analyser:
         self.n_min = int(modes or bha.model.modes)
         self.model: StaticsModel = statics_model(bha)
         hi = self.rpm[1]
-        self.axial = axial_modes(self.model.beam, self.n_min, _cover_hz(self.exc, "axial", hi, self.margin))
-        self.torsional = torsional_modes(self.model.beam, self.n_min,
+        self.axial = bha_axial_modes(self.model.beam, self.n_min, _cover_hz(self.exc, "axial", hi, self.margin))
+        self.torsional = bha_torsional_modes(self.model.beam, self.n_min,
                                          _cover_hz(self.exc, "torsional", hi, self.margin))
         self.lat_cover = _cover_hz(self.exc, "lateral", hi, self.margin)
 
     def at(self, wob: float, start: CriticalSpeeds | None = None, shapes: bool = False) -> CriticalSpeeds:
         state = solve_state(self.model, wob, self.bha.well.inclination, None if start is None else start.state)
         k0 = None if start is None else start.lateral.omega2.size + 2
-        lat = lateral_modes(state, self.convention, self.n_min, self.lat_cover, vectors=shapes, k0=k0)
+        lat = bha_lateral_modes(state, self.convention, self.n_min, self.lat_cover, vectors=shapes, k0=k0)
         return CriticalSpeeds(bha=self.bha, state=state, convention=self.convention, lateral=lat, axial=self.axial,
                               torsional=self.torsional, excitations=self.exc, rpm_range=self.rpm,
                               margin=self.margin)
@@ -168,7 +168,7 @@ def critical_speeds(bha: Bha, weight_on_bit: Any = None, *, inclination: Any = N
     convention : {"supports", "contact"}, optional
         Default ``[model] stabilisers``.
     modes : int, optional
-        Modes computed at least per motion (default ``[model] modes``).
+        BhaModes computed at least per motion (default ``[model] modes``).
     shapes : bool
         Keep the lateral mode shapes.
     """

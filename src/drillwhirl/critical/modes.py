@@ -37,11 +37,11 @@ from ..beam.profile import bar_bands, lateral_bands
 from ..bha.mesh import BhaBeam
 from ..statics.state import StaticState
 
-__all__ = ["Modes", "lateral_supports", "lateral_modes", "buckling_weight_on_bit", "axial_modes", "torsional_modes"]
+__all__ = ["BhaModes", "lateral_supports", "bha_lateral_modes", "buckling_weight_on_bit", "bha_axial_modes", "bha_torsional_modes"]
 
 
 @dataclass(frozen=True, eq=False)
-class Modes:
+class BhaModes:
     """Eigen-solution of one kind of motion.
 
     ``omega2`` (rad²/s²) and ``frequency_hz`` (signed) ascending; ``shapes`` (n_nodes,
@@ -94,8 +94,8 @@ def _lowest(k_band, m_band, n_min: int, lam_cover: float | None, vectors: bool, 
     return w, v
 
 
-def lateral_modes(state: StaticState, convention: str = "supports", n_min: int = 10,
-                  f_cover_hz: float | None = None, vectors: bool = False, k0: int | None = None) -> Modes:
+def bha_lateral_modes(state: StaticState, convention: str = "supports", n_min: int = 10,
+                  f_cover_hz: float | None = None, vectors: bool = False, k0: int | None = None) -> BhaModes:
     """Lateral modes about ``state`` (see the module docstring).
 
     Parameters
@@ -103,7 +103,7 @@ def lateral_modes(state: StaticState, convention: str = "supports", n_min: int =
     state : StaticState
     convention : {"supports", "contact"}
     n_min : int
-        Modes computed at least.
+        BhaModes computed at least.
     f_cover_hz : float, optional
         Also every mode up to this frequency (Hz).
     vectors : bool
@@ -120,7 +120,7 @@ def lateral_modes(state: StaticState, convention: str = "supports", n_min: int =
     shapes = None
     if v is not None:
         shapes = _normalised(bands.expand(v, 2 * state.beam.n_nodes)[0::2])
-    return Modes(kind="lateral", omega2=w, frequency_hz=signed_frequency_hz(w), shapes=shapes, supports=sup)
+    return BhaModes(kind="lateral", omega2=w, frequency_hz=signed_frequency_hz(w), shapes=shapes, supports=sup)
 
 
 def buckling_weight_on_bit(state: StaticState, convention: str = "supports") -> float:
@@ -144,7 +144,7 @@ def buckling_weight_on_bit(state: StaticState, convention: str = "supports") -> 
     return float(banded_lowest(a, b, 1)[0][0])
 
 
-def _bar(kind: str, beam: BhaBeam, stiffness, inertia, fixed_node: int, n_min: int, f_cover_hz, vectors) -> Modes:
+def _bar(kind: str, beam: BhaBeam, stiffness, inertia, fixed_node: int, n_min: int, f_cover_hz, vectors) -> BhaModes:
     k, m, num = bar_bands(beam.z_nodes, stiffness, inertia, [fixed_node])
     lam = None if f_cover_hz is None else (2.0 * np.pi * f_cover_hz) ** 2
     w, v = _lowest(k, m, n_min, lam, vectors)
@@ -153,16 +153,16 @@ def _bar(kind: str, beam: BhaBeam, stiffness, inertia, fixed_node: int, n_min: i
         full = np.zeros((beam.n_nodes, v.shape[1]))
         full[num >= 0] = v
         shapes = _normalised(full)
-    return Modes(kind=kind, omega2=w, frequency_hz=signed_frequency_hz(w), shapes=shapes,
+    return BhaModes(kind=kind, omega2=w, frequency_hz=signed_frequency_hz(w), shapes=shapes,
                  supports=np.empty(0, dtype=np.int64))
 
 
-def axial_modes(beam: BhaBeam, n_min: int = 10, f_cover_hz: float | None = None, vectors: bool = False) -> Modes:
+def bha_axial_modes(beam: BhaBeam, n_min: int = 10, f_cover_hz: float | None = None, vectors: bool = False) -> BhaModes:
     """Axial modes: bit on the rock (fixed), top hanging from the hook (free)."""
     return _bar("axial", beam, beam.ea, beam.axial_mass, 0, n_min, f_cover_hz, vectors)
 
 
-def torsional_modes(beam: BhaBeam, n_min: int = 10, f_cover_hz: float | None = None,
-                    vectors: bool = False) -> Modes:
+def bha_torsional_modes(beam: BhaBeam, n_min: int = 10, f_cover_hz: float | None = None,
+                    vectors: bool = False) -> BhaModes:
     """Torsional modes: bit free, top held by the rotary (fixed)."""
     return _bar("torsional", beam, beam.gj, beam.polar_inertia, beam.n_nodes - 1, n_min, f_cover_hz, vectors)
