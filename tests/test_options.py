@@ -18,6 +18,7 @@ import pytest
 import drillwhirl
 from drillwhirl.cli.main import main
 from drillwhirl.cli.options import CaseOption
+from drillwhirl.errors import InputError
 from drillwhirl.schema import REQUIRED, Validated, options
 
 for _m in pkgutil.walk_packages(drillwhirl.__path__, "drillwhirl."):  # register every declaration
@@ -74,7 +75,11 @@ def test_case_file_default_is_the_declared_default(cls):
     if required or any(f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
                        for f in dataclasses.fields(cls)):
         return
-    obj = cls.from_table({})
+    try:
+        obj = cls.from_table({})
+    except InputError as exc:      # a cross-field rule that an empty table breaks (e.g. exactly one of two)
+        assert not vals, (cls.__name__, exc)
+        return
     ref = cls()
     for o in options(cls):
         assert _same(getattr(obj, o.name), getattr(ref, o.name)), o.name
