@@ -19,6 +19,7 @@ import click
 import numpy as np
 
 from ..bha.bha import Bha
+from ..bha.settings import ModelSettings, Operation, Well
 from ..bha.fields import quantity
 from ..bha.summary import bha_summary
 from ..case import load_case
@@ -27,7 +28,8 @@ from ..critical.dataset import critical_dataset
 from ..errors import InputError
 from ..netcdf import write_dataset
 from ..statics.solve import solve_statics
-from .options import int_option, netcdf_out
+from ..schema import get_option
+from .options import case_option, int_option, netcdf_out
 
 __all__ = ["COMMANDS", "bha", "statics", "critical_speeds_cmd", "load_bha"]
 
@@ -107,8 +109,10 @@ def bha(case_name: str, as_json: bool) -> None:
 
 @click.command("statics")
 @click.argument("case_name", metavar="CASE")
-@click.option("--weight-on-bit", default=None, help="Weight on bit (N or e.g. '25 klbf'); default: the case's.")
-@click.option("--inclination", default=None, help="Hole inclination (degrees, or e.g. '0.5 rad'); default: the case's.")
+@case_option("--weight-on-bit", get_option(Operation, "weight_on_bit"),
+             help="Weight on bit (N or e.g. '25 klbf'); default: the case's.")
+@case_option("--inclination", get_option(Well, "inclination"),
+             help="Hole inclination (degrees, or e.g. '0.5 rad'); default: the case's.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON (SI units).")
 def statics(case_name: str, weight_on_bit, inclination, as_json: bool) -> None:
     """Static deflection of the BHA in its hole with one-sided wall contact: contacts and
@@ -130,18 +134,19 @@ def statics(case_name: str, weight_on_bit, inclination, as_json: bool) -> None:
 
 @click.command("critical-speeds")
 @click.argument("case_name", metavar="CASE")
-@click.option("--weight-on-bit", default=None,
+@case_option("--weight-on-bit", get_option(Operation, "weight_on_bit"),
               help="Weight on bit, or START:STOP:COUNT for a sweep (N or with a unit, e.g. 5klbf:40klbf:36).")
-@click.option("--inclination", default=None, help="Hole inclination (degrees or with a unit).")
+@case_option("--inclination", get_option(Well, "inclination"), help="Hole inclination (degrees or with a unit).")
 @click.option("--rpm", default=None,
               help=f"Rotary-speed range LO:HI in rpm (default {DEFAULT_RPM[0]:g}:{DEFAULT_RPM[1]:g}).")
 @click.option("--margin", default=0.1, show_default=True, type=float,
               help="Relative distance of a safe speed from every critical speed.")
 @click.option("--tricone/--no-tricone", default=None, help="Roller-cone bit: add the axial 3x excitation "
                                                            "(default: [model] tricone).")
-@click.option("--stabilisers", type=click.Choice(["supports", "contact"]), default=None,
+@case_option("--stabilisers", get_option(ModelSettings, "stabilisers"), choice=True,
               help="Supports of the modal analysis (default: [model] stabilisers).")
-@click.option("--modes", default=None, help="Modes computed at least per motion (default: [model] modes).")
+@case_option("--modes", get_option(ModelSettings, "modes"),
+             help="Modes computed at least per motion (default: [model] modes).")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON (SI units, rpm).")
 @click.option("--out", default=None, help="Write the sweep Dataset (netCDF, .nc); plot it with drillwhirl plot.")
 def critical_speeds_cmd(case_name, weight_on_bit, inclination, rpm, margin, tricone, stabilisers, modes, as_json,
