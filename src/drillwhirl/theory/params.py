@@ -129,7 +129,11 @@ def stack(chains: Sequence[DiscChain] | DiscChain, lateral_force_n=None) -> Chai
     n = chains[0].n
     if any(ch.n != n for ch in chains):
         raise InputError("chains", [ch.n for ch in chains], "chains with the same number of discs")
-    F = lateral_force_array(lateral_force_n, n)
+    if lateral_force_n is None:       # the chains' own constant forces (gravity in an inclined hole)
+        F = np.array([np.stack([np.asarray(ch.force_x, float), np.asarray(ch.force_y, float)], axis=-1)
+                      for ch in chains])
+    else:
+        F = np.broadcast_to(lateral_force_array(lateral_force_n, n), (len(chains), n, 2)).copy()
 
     def per_disc(get):
         return np.array([np.asarray(get(ch), dtype=float) for ch in chains])
@@ -153,7 +157,7 @@ def stack(chains: Sequence[DiscChain] | DiscChain, lateral_force_n=None) -> Chai
         mud=per_chain(lambda ch: ch.contact.friction),
         V0=per_chain(lambda ch: ch.contact.slip_velocity),
         wall=np.array([bool(ch.contact.enabled) for ch in chains]),
-        F=np.broadcast_to(F, (len(chains), n, 2)).copy(),
+        F=F,
     )
 
 
