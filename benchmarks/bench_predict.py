@@ -2,7 +2,9 @@
 
     python benchmarks/bench_predict.py [--speeds 100] [--values 100] [--sim-cells 4] [--repeats 3]
 
-Times :func:`drillwhirl.theory.predict_map` on a speeds × unbalance grid of the two-disc
+Times the predicted map of ``drillwhirl map … --predict-only``
+(:func:`drillwhirl.map.predicted_map`: the chains of the grid, then
+:func:`drillwhirl.theory.predict_map`) on a speeds × unbalance grid of the two-disc
 preset (0.03-0.33 Hz × ×0.25-×2.5, from rest and started rolling; best of ``--repeats``
 after one warm-up), and a few simulated map cells of the same grid in the same process
 (1000 s each, the map's default dwell, through :func:`drillwhirl.map.cells.run_cell`;
@@ -36,23 +38,25 @@ def main(argv=None) -> int:
 
     from drillwhirl.case import load_case
     from drillwhirl.map.params import get_parameter
-    from drillwhirl.map import MapSpec, build_tasks
+    from drillwhirl.map import MapSpec, build_tasks, predicted_map
     from drillwhirl.map.cells import run_cell
-    from drillwhirl.theory import predict_map
 
     case = load_case("paper-two-disc")
     p = get_parameter("unbalance")
     values = np.linspace(0.25, 2.5, a.values)
     speeds = np.linspace(0.03, 0.33, a.speeds)
-    chains = [p.apply(case.chain, float(v)) for v in values]
     cells = a.speeds * a.values
-    predict_map(chains[:2], speeds[:5], "quiescent", "unbalance", values[:2])      # imports, first calls
+
+    def grid(initial, sp=speeds, vals=values):
+        return MapSpec(case=case, speeds_hz=tuple(sp), parameter=p.name, values=tuple(vals), initial=initial)
+
+    predicted_map(grid("quiescent", speeds[:5], values[:2]))                        # imports, first calls
     times, walls = {}, {}
     for initial in ("quiescent", "backward-whirl"):
         best, best_wall = np.inf, np.inf
         for _ in range(a.repeats):
             t0, c0 = time.perf_counter(), time.process_time()
-            ds = predict_map(chains, speeds, initial, "unbalance", values)
+            ds = predicted_map(grid(initial))
             best = min(best, time.process_time() - c0)
             best_wall = min(best_wall, time.perf_counter() - t0)
         times[initial], walls[initial] = best, best_wall
