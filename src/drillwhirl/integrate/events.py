@@ -136,14 +136,16 @@ def _illinois(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1
 
     The bracket is [0, 1] (fraction of the step) on the interpolant, [0, h] (length of the
     redone step) otherwise; ``fa``, ``fb`` are the function at its ends and ``x`` the first
-    trial point.  Returns ``(c, x, n)``: the last point evaluated (``ui``, ``gi`` hold its
-    state and switching functions), the next estimate (equal to ``c`` unless the
-    iterations ran out without converging) and the number of evaluations.
+    trial point.  Returns ``(c, n)``: the last point evaluated (``ui``, ``gi`` hold its
+    state and switching functions) and the number of evaluations; ``n`` is negative
+    (−evaluations) when a redone step failed (singular W-operator): ``ui``, ``gi`` then
+    hold nothing usable and the caller must not advance.
 
     The two targets keep their own stopping rules: on the interpolant the iteration stops
     when f(c) has no sign against the bracket (an exact zero, or NaN) or the bracket is
     narrower than LOCATE_TOL; a redone step stops on an exact zero or a bracket of at most
-    LANDING_RTOL·h.
+    LANDING_RTOL·h.  When the iterations run out, ``c`` is still the last point evaluated,
+    so a caller that advances by ``c`` advances by the step that produced ``ui``.
     """
     a = 0.0
     if how == INTERPOLANT:
@@ -154,25 +156,25 @@ def _illinois(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1
     c = x
     for it in range(n_iter):
         c = x
-        # NOTE: the success flag of a redone Rosenbrock step is ignored here (a singular
-        # W-operator leaves ui/gi of the previous trial): a known defect, kept for now
-        _evaluate(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi, err, gi)
+        if not _evaluate(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi, err,
+                         gi):
+            return c, -(it + 1)
         fc = gi[k]
         if how == INTERPOLANT:
             hit = not (fc * fb > 0.0 or fc * fa > 0.0)
         else:
             hit = fc == 0.0
         if hit:
-            return c, c, it + 1
+            return c, it + 1
         a, fa, b, fb, side = _illinois_next(a, fa, b, fb, c, fc, side)
         if how == INTERPOLANT:
             narrow = b - a < LOCATE_TOL
         else:
             narrow = b - a <= LANDING_RTOL * h
         if narrow:
-            return c, c, it + 1
+            return c, it + 1
         x = _secant(a, fa, b, fb)
-    return c, x, n_iter
+    return c, n_iter
 
 
 # ----------------------------------------------------------------------------- location, landing
@@ -189,7 +191,7 @@ def _locate(rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, g
     kbest = -1
     for k in range(g0.size):
         if g0[k] * g1[k] < 0.0:
-            c, _, _ = _illinois(INTERPOLANT, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k,
+            c, _ = _illinois(INTERPOLANT, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k,
                                 g0[k], g1[k], _secant(0.0, g0[k], 1.0, g1[k]), B, ui, ui, err, gi)
             if c < best:
                 best = c
@@ -205,14 +207,14 @@ def _land(method, rhs, wprep, wsolve, switch, args, work, tab, t, h, th, k, u, f
     step [t, t+h]: redo the step from (t, u) with ``method``'s own step, iterating its
     length (first guess th·h) until it ends on the crossing.
 
-    Returns ``(hs, n)``: the length to advance t by and the number of redone steps.  On
-    return ``un`` and ``g1`` (and ``err``, ``f1`` for the adaptive methods) hold the last
-    redone step, and ``g0`` records the post-crossing side of function k.
+    Returns ``(hs, n)``: the length of the redone step that produced ``un`` (advance t by
+    exactly this) and the number of redone steps.  On return ``un`` and ``g1`` (and
+    ``err``, ``f1`` for the adaptive methods) hold that step, and ``g0`` records the
+    post-crossing side of function k.  ``n < 0`` (−redone steps) when a redone step failed
+    (singular W-operator): nothing is recorded and the caller must reject the step.
     """
-    c, hs, n = _illinois(method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u, f0, un, f1, k, g0[k], g1[k],
-                         th * h, B, un, f1, err, g1)
-    # NOTE, known defect kept for now: when all LANDING_ITERATIONS ran, hs is the next
-    # secant estimate, not the length c of the step that produced un and g1 (the fix:
-    # return c here)
-    _force_sign(g0, g1, k, g0[k])
+    hs, n = _illinois(method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u, f0, un, f1, k, g0[k], g1[k],
+                      th * h, B, un, f1, err, g1)
+    if n > 0:
+        _force_sign(g0, g1, k, g0[k])
     return hs, n

@@ -20,6 +20,14 @@ callables; they know nothing about drillstrings.  The contract of the callables:
     post-crossing side): the model may freeze discrete state used by ``rhs`` during the
     following steps (e.g. whether the wall pushes), so that ``rhs`` is smooth inside every
     step.  :func:`no_freeze` does nothing.
+``monitor(t_prev, t, u, g, args)``
+    called after every accepted step (and every step that ends on a located crossing)
+    [t_prev, t], with the state ``u`` at t and the kernel's record ``g`` of the switching
+    functions there (after a crossing: the post-crossing side), *before* ``freeze``
+    switches the mode: so the model's frozen mode is still the one the step was taken
+    in.  The model may accumulate diagnostics from it (e.g. contact onsets, time in
+    contact, largest force); it must not change anything ``rhs`` reads.
+    :func:`no_monitor` does nothing.
 ``guard(t, u, args)``
     returns -1 when the state is admissible, else the index (>= 0) of the offending
     component group (the caller decodes it, e.g. "disc 1 radius").
@@ -80,6 +88,12 @@ def no_freeze(t, u, g, args):
 
 
 @njit(cache=True)
+def no_monitor(t_prev, t, u, g, args):
+    """A ``monitor`` that accumulates nothing."""
+    return None
+
+
+@njit(cache=True)
 def no_wprep(t, u, f, hg, args, work, dfdt):
     """A ``wprep`` for problems without a Jacobian (explicit methods only)."""
     return False
@@ -132,8 +146,8 @@ def _admissible(guard, t, u, args):
 
 # ----------------------------------------------------------------------------- RK4
 @njit
-def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch, t0, u, h, stride, n_out, out_t,
-            out_u, stats):
+def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab, n_switch, t0, u, h, stride, n_out,
+            out_t, out_u, stats):
     """Classical fixed-step RK4 (order 4) with located switching events.
 
     Takes ``n_out*stride`` steps of size ``h`` from ``t0``; stores every ``stride``-th
@@ -172,6 +186,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch
                     hs, m = _land(RK4, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un,
                                   f1, err, g1)
                     nrhs += RK4_STAGE_RHS * m
+                    monitor(t, t + hs, un, g0, args)
                     t = t + hs
                     for i in range(n):
                         u[i] = un[i]
@@ -183,11 +198,13 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch
                     continue
                 if kk >= 0:
                     _force_sign(g0, g1, kk, g0[kk])
+                    monitor(t, tg, un, g0, args)
                     freeze(tg, un, g0, args)
                     rhs(tg, un, args, f1)
                     nrhs += 1
                 else:
                     _record(g0, g1)
+                    monitor(t, tg, un, g0, args)
                 t = tg
                 for i in range(n):
                     u[i] = un[i]
@@ -210,8 +227,8 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch
 
 # ----------------------------------------------------------------------------- adaptive
 @njit
-def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, tab, n_switch, t0, u, dt_out, n_out,
-                 rtol, atol, h0, hmax, max_steps, out_t, out_u, stats):
+def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab, n_switch, t0, u, dt_out,
+                 n_out, rtol, atol, h0, hmax, max_steps, out_t, out_u, stats):
     """Adaptive integration with step-size control, located events and exact landing on
     the output times ``t0 + k*dt_out``.
 
@@ -278,8 +295,19 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, 
         if kk >= 0 and _interior(th):
             # land on the crossing with the method's own step (it replaces this step)
             landing = False
-            hh, m = _land(method, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un, f1,
+            hl, m = _land(method, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un, f1,
                           err, g1)
+            if m < 0:
+                # a redone step failed (singular W-operator): reject the step, retry shorter
+                nrhs += (ns - 1) * (-m)
+                stats[ST_REJECTED] += 1
+                h = hh * FAC_MIN
+                if h < H_MIN_RTOL * max(1.0, abs(t)):
+                    stats[ST_RHS] += nrhs
+                    stats[ST_T] = t
+                    return UNDERFLOW, k
+                continue
+            hh = hl
             nrhs += (ns - 1) * m
             stats[ST_EVENTS] += 1
             event = True
@@ -292,10 +320,12 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, args, work, 
         hnew = min(hh * fac, hmax)
         h = max(h, hnew) if landing else hnew
         h = min(h, hmax)
+        t_prev = t
         t = t_next if landing else t + hh
         for i in range(n):
             u[i] = un[i]
             f0[i] = f1[i]
+        monitor(t_prev, t, u, g0, args)
         if event:
             freeze(t, u, g0, args)
             rhs(t, u, args, f0)

@@ -33,6 +33,9 @@ class Problem:
     freeze : numba dispatcher, optional
         Freezes the model's discrete state (contact modes) at located crossings;
         default :func:`~drillwhirl.integrate.kernels.no_freeze`.
+    monitor : numba dispatcher, optional
+        Called after every accepted step (diagnostics accumulated by the model); default
+        :func:`~drillwhirl.integrate.kernels.no_monitor`.
     args : tuple
         Passed unchanged to every callable.
     n_switch : int
@@ -46,8 +49,8 @@ class Problem:
         Scratch space for ``wprep``/``wsolve``.
     module : str, optional
         Importable module that defines the callables under the names ``rhs``, ``switch``,
-        ``guard``, ``wprep``, ``wsolve``: the integrators are then specialised for it and
-        cached on disk (:mod:`.specialise`); otherwise the generic kernels are compiled
+        ``guard``, ``wprep``, ``wsolve`` (and optionally ``freeze``, ``monitor``): the
+        integrators are then specialised for it and cached on disk (:mod:`.specialise`); otherwise the generic kernels are compiled
         for the callables in each process.
     """
 
@@ -62,6 +65,7 @@ class Problem:
     work: np.ndarray | None = None
     module: str | None = None
     freeze: Callable = kernels.no_freeze
+    monitor: Callable = kernels.no_monitor
 
 
 @dataclass(frozen=True)
@@ -142,8 +146,8 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
         wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
         wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
         work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
-        return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze, problem.args,
-                               work, _PLACEHOLDER, problem.n_switch,
+        return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
+                               problem.monitor, problem.args, work, _PLACEHOLDER, problem.n_switch,
                                float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
@@ -154,8 +158,8 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
     wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
     work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
     return kernels.run_adaptive(method, problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
-                                problem.args, work, tab, problem.n_switch, float(t0), u, dt_out, n_out, options.rtol,
-                                atol, h0, hmax, options.max_steps, out_t, out_u, st)
+                                problem.monitor, problem.args, work, tab, problem.n_switch, float(t0), u, dt_out, n_out,
+                                options.rtol, atol, h0, hmax, options.max_steps, out_t, out_u, st)
 
 
 _PLACEHOLDER = TABLEAUS["rosw3"]

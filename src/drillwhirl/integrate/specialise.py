@@ -33,7 +33,9 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "switch", "guard", "freeze", "wprep", "wsolve")
+CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "wprep", "wsolve")
+OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "wprep": "no_wprep", "wsolve": "no_wsolve"}
+"""Callables a model module may leave out: the kernels' do-nothing defaults are bound instead."""
 
 
 def _is_njit(d) -> bool:
@@ -136,8 +138,17 @@ def _source(model_module: str) -> str:
         "# Numba recompiles the kernels: it checks only the stamp of this file)",
         "import numpy as np",
         "from numba import njit",
-        f"from {model_module} import {', '.join(CALLABLES)}",
     ]
+    model = importlib.import_module(model_module)
+    own = [c for c in CALLABLES if hasattr(model, c)]
+    missing = [c for c in CALLABLES if c not in own]
+    for c in missing:
+        if c not in OPTIONAL:
+            raise RuntimeError(f"specialise: {model_module} defines no {c}")
+    head.append(f"from {model_module} import {', '.join(own)}")
+    if missing:
+        head.append(f"from {__package__}.kernels import "
+                    + ", ".join(f"{OPTIONAL[c]} as {c}" for c in missing))
     head += [f"from {home} import {', '.join(sorted(names))}" for home, names in sorted(by_home.items())]
     body = "\n\n\n".join(ast.unparse(n) for n in keep)
     return "\n".join(head) + "\n\n\n" + body + "\n"

@@ -44,12 +44,13 @@ import math
 import numpy as np
 from numba import njit
 
-from ..contact.laws import contact_switch, friction_force, pushing_normal_force
+from ..contact.laws import contact_switch, friction_force, normal_force, pushing_normal_force
 from .chain import DiscChain
 from .jacobian import make_work, wprep, wsolve
-from .layout import pack, set_drive, split_state, state_offsets, state_size
+from .layout import (DIAG_CONTACT_TIME, DIAG_MAX_FN, DIAG_MAX_RHO, DIAG_ONSETS, pack, set_drive, split_state,
+                     state_offsets, state_size)
 
-__all__ = ["rhs", "switch", "guard", "freeze", "wprep", "wsolve", "make_work", "pack", "set_drive",
+__all__ = ["rhs", "switch", "guard", "freeze", "monitor", "wprep", "wsolve", "make_work", "pack", "set_drive",
            "state_size", "state_scale", "make_problem"]
 
 
@@ -74,7 +75,8 @@ def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
 @njit(cache=True, fastmath={"contract", "arcp", "nsz"})
 def rhs(t, u, args, du):
     """du/dt for the disc chain (see module docstring)."""
-    tab, K, Kt, drive, mode = args
+    tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
+    drive, mode = args.drive, args.contact_mode
     n = tab.lateral_mass.size
     o = state_offsets(n)
     tau = t - drive.t0[0]
@@ -188,6 +190,51 @@ def freeze(t, u, g, args):
 
 
 @njit(cache=True)
+def monitor(t_prev, t, u, g, args):
+    """Accumulate the exact contact diagnostics of the step [t_prev, t] into
+    ``args.diagnostics`` (columns ``DIAG_*`` of :mod:`.layout`), over the part of it after
+    ``args.diagnostics_from[0]``.
+
+    Called by the kernels after every accepted step, before :func:`freeze` switches the
+    mode at a located crossing, so ``args.contact_mode`` is the mode the step was taken
+    in and ``g`` the side after the step's end:
+
+    * **onset**: a disc not pushing during the step whose record says it pushes from t on
+      (the kernels end a step on every located onset, so each onset is counted once);
+    * **time in contact**: the step's length (after the window start) while pushing;
+    * **largest wall force** F_n (the clipped law :func:`~drillwhirl.contact.laws.normal_force`)
+      and **largest radius** ρ over the step ends.
+
+    The step ends include every output sample, so these bound the sampled values from
+    above and do not depend on the output rate for a step sequence that does not."""
+    t_from = args.diagnostics_from[0]
+    if t <= t_from:
+        return
+    tab = args.table
+    mode = args.contact_mode
+    diag = args.diagnostics
+    n = tab.lateral_mass.size
+    o = state_offsets(n)
+    for i in range(n):
+        x = u[o.x + i]
+        y = u[o.y + i]
+        rho = math.sqrt(x * x + y * y)
+        if rho > diag[i, DIAG_MAX_RHO]:
+            diag[i, DIAG_MAX_RHO] = rho
+        if tab.contact_on[i] > 0.0:
+            if mode[i] > 0.0:
+                diag[i, DIAG_CONTACT_TIME] += t - max(t_prev, t_from)
+            elif g[i] > 0.0:
+                diag[i, DIAG_ONSETS] += 1.0
+            gap = rho - tab.clearance[i]
+            if gap > 0.0:
+                rhod = (x * u[o.vx + i] + y * u[o.vy + i]) / rho
+                fn = normal_force(gap, rhod, tab.contact_stiffness[i], tab.contact_damping[i])
+                if fn > diag[i, DIAG_MAX_FN]:
+                    diag[i, DIAG_MAX_FN] = fn
+
+
+@njit(cache=True)
 def guard(t, u, args):
     """Index of the first disc whose radius exceeds its runaway limit, else -1."""
     tab = args.table
@@ -210,6 +257,6 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     args = pack(chain, max_radius_factor)
     # module=__name__: the integrators are specialised for this module's callables and
     # cached on disk (see drillwhirl.integrate.specialise)
-    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, args=args, n_switch=2 * chain.n,
-                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
+    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, monitor=monitor, args=args,
+                   n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
                    module=__name__)

@@ -62,7 +62,8 @@ def _blocks(t, u, f, hg, args, S, Bq, Ab, dfdt):
     """A, B_q and −hg B_v (into ``S``) of the velocity rows A(θ) v̇ = b(t, q, v), and
     ∂f/∂t into ``dfdt`` (see :func:`wprep`).  Inlined into :func:`wprep`: as a call it
     cost rodas5 a few per cent (the argument bundle is passed member by member)."""
-    tab, K, Kt, drive, mode = args
+    tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
+    drive, mode = args.drive, args.contact_mode
     n = tab.lateral_mass.size
     m = 3 * n
     o = state_offsets(n)

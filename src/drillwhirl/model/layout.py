@@ -11,8 +11,11 @@ quantity, so no kernel indexes a table column or a drive slot by number.
   Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)², each a length-1 array so that
   :func:`set_drive` rewrites them in place between calls of the integrators.
 * :class:`KernelArgs` -- the ``args`` of the kernel contract (see
-  :mod:`drillwhirl.integrate.kernels`): table, lateral and torsional stiffness, drive and
-  the frozen contact mode (1.0 while the wall pushes disc i, else 0.0).
+  :mod:`drillwhirl.integrate.kernels`): table, lateral and torsional stiffness, drive,
+  the frozen contact mode (1.0 while the wall pushes disc i, else 0.0) and the exact
+  contact diagnostics that :func:`drillwhirl.model.dynamics.monitor` accumulates after
+  every integrator step (columns :data:`DIAG_COLUMNS`, from the time in
+  ``diagnostics_from`` on; :func:`reset_diagnostics`, :func:`read_diagnostics`).
 * :class:`StateParts` -- the state layout.  The state vector (length 6N+2) is
   x(N), y(N), θ(N), ẋ(N), ẏ(N), θ̇(N), W_f, W_o (W_f: work of friction, W_o: work of every
   other non-conservative force and of the drive).  :func:`split_state` names its parts
@@ -32,6 +35,13 @@ from numba import njit
 
 N_DISC_BLOCKS = 6      # x, y, θ, ẋ, ẏ, θ̇: N values each, in this order; then W_f, W_o
 N_ACCUMULATORS = 2
+
+# columns of KernelArgs.diagnostics (one row per disc), accumulated over the analysed window
+DIAG_ONSETS = 0          # contact onsets (located crossings into the pushing mode)
+DIAG_CONTACT_TIME = 1    # time with the wall pushing [s]
+DIAG_MAX_FN = 2          # largest wall force F_n at a step end [N]
+DIAG_MAX_RHO = 3         # largest radius ρ at a step end [m]
+DIAG_COLUMNS = ("onsets", "contact_time_s", "max_normal_force_n", "max_rho_m")
 
 
 class DiscTable(NamedTuple):
@@ -75,6 +85,8 @@ class KernelArgs(NamedTuple):
     torsional_stiffness: np.ndarray   # K_t, N×N [N m/rad]
     drive: Drive
     contact_mode: np.ndarray          # N: 1.0 while the wall pushes disc i (frozen per step)
+    diagnostics: np.ndarray           # N×4: the DIAG_* columns, written by dynamics.monitor
+    diagnostics_from: np.ndarray      # length 1: start of the analysed window [s]
 
 
 class StateParts(NamedTuple):
@@ -190,10 +202,23 @@ def pack(chain, max_radius_factor: float | None = None) -> KernelArgs:
     return KernelArgs(table=table,
                       lateral_stiffness=np.array(chain.lateral_stiffness, dtype=np.float64, order="C"),
                       torsional_stiffness=np.array(chain.torsional_stiffness, dtype=np.float64, order="C"),
-                      drive=drive, contact_mode=np.zeros(n))
+                      drive=drive, contact_mode=np.zeros(n), diagnostics=np.zeros((n, len(DIAG_COLUMNS))),
+                      diagnostics_from=np.zeros(1))
 
 
 def set_drive(args: KernelArgs, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:
     """Set the drive segment Ψ(t) = ψ₀ + Ω₀(t−t₀) + ½α(t−t₀)² (rad, rad/s, rad/s²) in place."""
     d = args.drive
     d.t0[0], d.psi0[0], d.omega0[0], d.alpha[0] = t0, psi0, omega0, alpha
+
+
+def reset_diagnostics(args: KernelArgs, t_from: float) -> None:
+    """Zero the contact diagnostics and start their window at ``t_from`` [s] (in place)."""
+    args.diagnostics[:] = 0.0
+    args.diagnostics_from[0] = t_from
+
+
+def read_diagnostics(args: KernelArgs) -> dict[str, np.ndarray]:
+    """The contact diagnostics accumulated since :func:`reset_diagnostics`, per disc
+    (names :data:`DIAG_COLUMNS`; copies)."""
+    return {name: args.diagnostics[:, k].copy() for k, name in enumerate(DIAG_COLUMNS)}

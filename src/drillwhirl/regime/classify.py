@@ -12,8 +12,10 @@ Decision order (the first rule that matches wins):
    ``spin_min ≤ stall_spin_ratio · speed`` (``speed > 0``).  Torsional stick-slip is
    checked first because it overrides whatever the disc does laterally: the spin, and
    with it the rolling relation, is no longer steady.
-3. **no contact** (0): ``contact_fraction ≤ no_contact_fraction``.  Without a wall force
-   the steady unbalance response is forward synchronous whirl.
+3. **no contact** (0): ``contact_fraction ≤ no_contact_fraction`` and no located contact
+   onset (``contact_onsets`` = 0, where the Dataset has it: a step with sparse impacts
+   is never "no contact").  Without a wall force the steady unbalance response is
+   forward synchronous whirl.
 4. **impacts** (1): ``contact_fraction < sustained_contact_fraction``: the disc leaves
    the wall again (bouncing, partial rub).
 5. sustained contact, ``whirl_hz ≤ −backward_whirl_ratio · speed``: backward whirl,
@@ -120,7 +122,7 @@ class RegimeThresholds:
 
 
 def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_min_hz, speed_hz, radius_m,
-             clearance_m, thresholds: RegimeThresholds | None = None) -> np.ndarray:
+             clearance_m, thresholds: RegimeThresholds | None = None, contact_onsets=None) -> np.ndarray:
     """Regime codes (int8) of broadcastable arrays of per-step quantities.
 
     Parameters
@@ -138,6 +140,9 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
     radius_m, clearance_m : array_like
         Disc radius R and radial clearance δ [m].
     thresholds : RegimeThresholds, optional
+    contact_onsets : array_like, optional
+        Located contact onsets in the analysed part [-]; a step with any is never
+        "no contact" (None: not known, the contact fraction alone decides).
 
     Returns
     -------
@@ -158,7 +163,10 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
     out[backward & rolling] = BACKWARD_ROLLING
     out[backward & ~rolling] = BACKWARD_SLIPPING
     out[cf < th.sustained_contact_fraction] = IMPACTS
-    out[cf <= th.no_contact_fraction] = NO_CONTACT
+    quiet = cf <= th.no_contact_fraction
+    if contact_onsets is not None:
+        quiet &= ~(np.broadcast_to(np.asarray(contact_onsets, dtype=float), cf.shape) > 0)
+    out[quiet] = NO_CONTACT
     out[stall] = STICK_SLIP
     out[~np.isfinite(cf)] = UNDETERMINED
     return out
@@ -230,7 +238,8 @@ def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.Da
     dims = ds["contact_fraction"].dims
     arrs = [_aligned(ds[k], dims) for k in REQUIRED[:5]]
     arrs += [_aligned(_speed(ds), dims), _aligned(ds["radius_m"], dims), _aligned(ds["clearance_m"], dims)]
-    codes = classify(*arrs, thresholds=thresholds)
+    onsets = _aligned(ds["contact_onsets"], dims) if "contact_onsets" in ds else None
+    codes = classify(*arrs, thresholds=thresholds, contact_onsets=onsets)
     codes = np.broadcast_to(codes, tuple(ds["contact_fraction"].shape)).astype(np.int8)
     return xr.DataArray(codes, dims=dims, coords={k: v for k, v in ds["contact_fraction"].coords.items()},
                         attrs=regime_attrs(thresholds))

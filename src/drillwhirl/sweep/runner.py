@@ -27,7 +27,7 @@ from ..integrate.solver import STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
-from ..model.layout import split_state
+from ..model.layout import read_diagnostics, reset_diagnostics, split_state
 from ..model.observe import observe
 from ..model.stability import auto_time_step
 from ..spectrum.averaged import frequency_grids
@@ -108,6 +108,8 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             if prev_end_omega is not None and om != prev_end_omega:
                 split_state(u).theta_rate[:] -= om - prev_end_omega    # impulse: absolute spin continuous
             dyn.set_drive(prob.args, state.t, state.psi, om, alpha)
+            settle_s = options.spectrum.settle_fraction * st.dwell_s      # the analysed window's start
+            reset_diagnostics(prob.args, state.t + settle_s)
             w0 = _time.perf_counter()
             tr = solve(prob, state.t, u, st.dwell_s, fs, options.solver)
             wall = _time.perf_counter() - w0
@@ -117,7 +119,8 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             # ---- per-step reductions --------------------------------------------------
             psi_s, psid_s = _drive_at(tr.t, t0, state.psi, om, alpha)
             obs = observe(tr.u, psi_s, psid_s, prob.args)
-            row, ax, az = reduce_step(tr.t, tr.u, obs, fs, options.spectrum, clearance)
+            row, ax, az = reduce_step(tr.t, tr.u, obs, fs, options.spectrum, clearance, read_diagnostics(prob.args),
+                                      st.dwell_s - settle_s)
             for key, v in row.items():
                 state.rows[key].append(np.asarray(v, dtype=float))
             state.spec_x.append(ax)
