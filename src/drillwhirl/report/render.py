@@ -5,7 +5,14 @@ import base64
 import html
 from pathlib import Path
 
-STATUS_MARK = {"reproduced": "✅ reproduced", "differing": "⚠️ differing", "not checkable": "➖ not checkable"}
+from .criteria import STATUSES
+
+STATUS_MARK = dict(zip(STATUSES, ("✅ reproduced", "⚠️ differing", "➖ not checkable")))
+
+
+def _cell(text: str) -> str:
+    """A Markdown table cell: pipes escaped (|peak − spin| would split the row)."""
+    return str(text).replace("|", "\\|")
 
 
 def markdown(title: str, intro: list[str], tables: list[tuple[str, list[str], list[list[str]]]], claims,
@@ -15,11 +22,19 @@ def markdown(title: str, intro: list[str], tables: list[tuple[str, list[str], li
     lines += ["## Claims of the paper against our results", "",
               "| # | where | the paper | drillwhirl | status |", "|---|---|---|---|---|"]
     for k, c in enumerate(claims, 1):
-        lines.append(f"| {k} | {c.section} | {c.paper} | {c.measured} | {STATUS_MARK.get(c.status, c.status)} |")
+        lines.append(f"| {k} | {_cell(c.section)} | {_cell(c.paper)} | {_cell(c.measured)} | "
+                     f"{STATUS_MARK.get(c.status, c.status)} |")
+    lines.append("")
+    lines += ["## Criteria behind each status", "",
+              "Each claim is reproduced when every criterion holds; each criterion states the measured value, "
+              "what is allowed and where that comes from.", ""]
+    for k, c in enumerate(claims, 1):
+        lines.append(f"{k}. **{c.key}** — {STATUS_MARK.get(c.status, c.status)}")
+        lines += [f"   * {cr.line()}" for cr in c.criteria] or [f"   * {c.reason or 'no criterion'}"]
     lines.append("")
     for name, head, rows in tables:
         lines += [f"## {name}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        lines += ["| " + " | ".join(r) + " |" for r in rows]
+        lines += ["| " + " | ".join(_cell(x) for x in r) + " |" for r in rows]
         lines.append("")
     if notes:
         lines += ["## Notes and the paper's inconsistencies", ""] + [f"* {n}" for n in notes] + [""]
@@ -48,6 +63,12 @@ def html_page(title: str, intro: list[str], tables, claims, figures, notes) -> s
         out.append(f"<tr><td>{k}</td><td>{_inline(c.section)}</td><td>{_inline(c.paper)}</td>"
                    f"<td>{_inline(c.measured)}</td><td class='{cls}'>{_inline(STATUS_MARK.get(c.status, c.status))}</td></tr>")
     out.append("</table>")
+    out.append("<h2>Criteria behind each status</h2><ol>")
+    for c in claims:
+        items = "".join(f"<li class='{'reproduced' if cr.holds else 'differing'}'>{_inline(cr.line())}</li>"
+                        for cr in c.criteria) or f"<li>{_inline(c.reason or 'no criterion')}</li>"
+        out.append(f"<li><b>{_inline(c.key)}</b> — {_inline(STATUS_MARK.get(c.status, c.status))}<ul>{items}</ul></li>")
+    out.append("</ol>")
     for name, head, rows in tables:
         out.append(f"<h2>{html.escape(name)}</h2><table><tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in head) + "</tr>")
         for r in rows:
