@@ -34,19 +34,24 @@ __all__ = ["contact_band", "unbalance_response", "wall_ratio"]
 SCAN_POINTS = 2000
 
 
-def unbalance_response(chain: DiscChain, speed_hz: float) -> np.ndarray:
-    """Complex amplitudes :math:`X_i` [m] of the steady forward orbit at ``speed_hz`` [Hz]."""
-    om = 2.0 * math.pi * float(speed_hz)
+def unbalance_response(chain: DiscChain, speed_hz) -> np.ndarray:
+    """Complex amplitudes :math:`X_i` [m] of the steady forward orbit at ``speed_hz`` [Hz]
+    (shape (n,) for a scalar speed, (k, n) for k speeds)."""
+    om = 2.0 * math.pi * np.asarray(speed_hz, dtype=float)
+    w = np.atleast_1d(om)[:, None, None]
     K = np.asarray(chain.lateral_stiffness, dtype=float)
     M = np.diag(chain.lateral_mass)
     C = np.diag(np.asarray(chain.lateral_damping, dtype=float))
-    f = chain.unbalance * om**2 * np.exp(1j * np.asarray(chain.phase, dtype=float))
-    return np.linalg.solve(K - om**2 * M + 1j * om * C, f)
+    f = chain.unbalance * np.exp(1j * np.asarray(chain.phase, dtype=float))
+    X = np.linalg.solve(K - w**2 * M + 1j * w * C, (w[:, :, 0] ** 2 * f)[..., None])[..., 0]
+    return X[0] if om.ndim == 0 else X
 
 
-def wall_ratio(chain: DiscChain, speed_hz: float, factor: float = 1.0) -> float:
-    r"""``factor`` × :math:`\max_i |X_i| / \delta_i` at ``speed_hz`` (≥ 1: the orbit reaches the wall)."""
-    return float(factor * np.max(np.abs(unbalance_response(chain, speed_hz)) / np.asarray(chain.clearance)))
+def wall_ratio(chain: DiscChain, speed_hz, factor: float = 1.0):
+    r"""``factor`` × :math:`\max_i |X_i| / \delta_i` at ``speed_hz`` (≥ 1: the orbit reaches the wall);
+    a float for a scalar speed, an array for an array of speeds."""
+    r = factor * np.max(np.abs(unbalance_response(chain, speed_hz)) / np.asarray(chain.clearance), axis=-1)
+    return float(r) if np.ndim(speed_hz) == 0 else r
 
 
 def contact_band(chain: DiscChain, factor: float = 1.0, f_max: float | None = None) -> tuple[float, float]:
@@ -62,7 +67,7 @@ def contact_band(chain: DiscChain, factor: float = 1.0, f_max: float | None = No
     top = float(f_max) if f_max is not None else 3.0 * float(fn.max() if fn.size else 1.0)
     low = top * 1e-4
     grid = np.unique(np.concatenate([np.geomspace(low, top, SCAN_POINTS), fn[(fn > low) & (fn < top)]]))
-    g = np.array([wall_ratio(chain, f, factor) - 1.0 for f in grid])
+    g = wall_ratio(chain, grid, factor) - 1.0
     up = np.flatnonzero((g[:-1] < 0) & (g[1:] >= 0))
     if g[0] >= 0 or up.size == 0:
         return (float(low), _fall(chain, factor, grid, g, 0)) if g[0] >= 0 else (math.nan, math.nan)

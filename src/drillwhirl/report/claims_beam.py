@@ -58,7 +58,8 @@ def beam_claims(bds: xr.Dataset) -> list[Claim]:
     w2 = bds["omega_squared"].isel(mode=0).values
     i0 = int(np.argmin(np.abs(h - hmin)))
     slope = (w2[i0 + 1] - w2[i0]) / (h[i0 + 1] - h[i0]) if i0 + 1 < h.size else math.nan
-    offset = abs(w2[i0] / slope) / hmin if slope and math.isfinite(slope) and slope > 0 else math.nan
+    zero = h[i0] - w2[i0] / slope if math.isfinite(slope) and slope > 0 else math.nan
+    offset = abs(zero - hmin) / hmin
     wob = float(_at(bds, "weight_on_bit_n", hmin).values)
     npt = float(_at(bds, "neutral_point_m", hmin).values)
     length = float(bds.attrs.get("length_m", np.nanmax(bds["z_m"].values)))

@@ -10,6 +10,14 @@ from .criteria import STATUSES
 STATUS_MARK = dict(zip(STATUSES, ("✅ reproduced", "⚠️ differing", "➖ not checkable")))
 
 
+#: Style of the HTML page (layout only).
+CSS = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+       "table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:4px 8px;"
+       "vertical-align:top}th{background:#f3f3f3}img{max-width:100%;border:1px solid #ddd}"
+       ".reproduced{color:#176917}.differing{color:#a05a00}.notcheckable{color:#666}.holds{color:#176917}"
+       ".fails{color:#a05a00}")
+
+
 def _cell(text: str) -> str:
     """A Markdown table cell: pipes escaped (|peak − spin| would split the row)."""
     return str(text).replace("|", "\\|")
@@ -49,12 +57,8 @@ def _inline(md_text: str) -> str:
 
 
 def html_page(title: str, intro: list[str], tables, claims, figures, notes) -> str:
-    css = ("body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-           "table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid #ccc;padding:4px 8px;"
-           "vertical-align:top}th{background:#f3f3f3}img{max-width:100%;border:1px solid #ddd}"
-           ".reproduced{color:#176917}.differing{color:#a05a00}.notcheckable{color:#666}")
     out = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
-           f"<style>{css}</style></head><body><h1>{html.escape(title)}</h1>"]
+           f"<style>{CSS}</style></head><body><h1>{html.escape(title)}</h1>"]
     out += [f"<p>{_inline(p)}</p>" for p in intro]
     out.append("<h2>Claims of the paper against our results</h2><table><tr><th>#</th><th>where</th>"
                "<th>the paper</th><th>drillwhirl</th><th>status</th></tr>")
@@ -65,7 +69,7 @@ def html_page(title: str, intro: list[str], tables, claims, figures, notes) -> s
     out.append("</table>")
     out.append("<h2>Criteria behind each status</h2><ol>")
     for c in claims:
-        items = "".join(f"<li class='{'reproduced' if cr.holds else 'differing'}'>{_inline(cr.line())}</li>"
+        items = "".join(f"<li class='{'holds' if cr.holds else 'fails'}'>{_inline(cr.line())}</li>"
                         for cr in c.criteria) or f"<li>{_inline(c.reason or 'no criterion')}</li>"
         out.append(f"<li><b>{_inline(c.key)}</b> — {_inline(STATUS_MARK.get(c.status, c.status))}<ul>{items}</ul></li>")
     out.append("</ol>")
