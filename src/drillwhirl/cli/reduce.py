@@ -16,7 +16,8 @@ import numpy as np
 from ..case import load_case
 from ..case.case import EXCITE_MODE, HOOK_LOAD
 from ..errors import InputError
-from ..model.modes import lateral_modes, modal_participation, torsional_modes, tune_to_mode
+from ..model.modes import lateral_modes, modal_participation, torsional_modes
+from ..reduce.unbalance import tune_string_to_mode
 from ..study import case_reduction
 from ..reduce.settings import StabiliserSettings
 from ..schema import get_option
@@ -50,7 +51,7 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
     red, chain, st = case_reduction(case, h, stabilisers, form)
     mode = excite_mode if excite_mode is not None else case.excite_mode
     if mode is not None:
-        chain = tune_to_mode(chain, mode)
+        chain = tune_string_to_mode(chain, mode, st["eccentricity_m"])
     lat = lateral_modes(chain)
     tor = torsional_modes(chain)
     k = min(red.lumped_hz.size, red.fe_hz.size)

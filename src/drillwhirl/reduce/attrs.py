@@ -27,7 +27,9 @@ def reduction_attrs(red: StringReduction, chain: DiscChain, settings: dict, top_
         f"stabiliser depths: {red.depths_rule}"
         + (" z_i = i L/(N+1)" if red.depths_rule == "equally spaced" else "") + ", exact FE nodes",
         "lumped lateral mass = rho_s A over the lateral tributary interval (half-spans; the half-spans next to "
-        "pinned ends go to the supports) + stabiliser mass; the eccentric mass is part of it (M = lumped - m)",
+        "pinned ends go to the supports) + stabiliser mass; the eccentric mass is part of it (M = lumped - m) and "
+        "of the polar inertia (J = J_lumped - m e^2); mode tuning scales the eccentric masses at the given e "
+        "(m e pattern of the mass-weighted mode shape, total m e kept), so e <= R",
         f"lateral stiffness: {red.form}"
         + (" (Guyan: K_mm - K_ms K_ss^-1 K_sm of K_e + K_g(H), all other DOFs slaves)" if red.form == "condensed"
            else " (paper Eq. 19: mean axial force / span length, taut string, no bending)"),

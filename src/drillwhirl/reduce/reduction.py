@@ -40,6 +40,7 @@ from .condense import FORMS, condensed_stiffness, nearest_neighbour_stiffness
 from .lumping import mass_between, outer_radius_at
 from .stations import DEFAULT_COUNT, check_depths, default_depths, lateral_edges, torsional_edges
 from .torsion import polar_inertias, torsional_segments, torsional_stiffness
+from .unbalance import check_inside
 
 __all__ = ["StringReduction", "reduce_string", "chain_from_reduction"]
 
@@ -248,15 +249,21 @@ def chain_from_reduction(
 ) -> DiscChain:
     r"""The :class:`~drillwhirl.model.chain.DiscChain` of a reduction.
 
-    The eccentric mass is part of the lumped mass: :math:`M_i = M_{\text{lumped},i} - m_i`,
-    so the lateral mass :math:`M_i + m_i` is the lumped mass.  Scalars broadcast to every
+    The eccentric mass is part of the string's steel: :math:`M_i = M_{\text{lumped},i} - m_i`,
+    so the lateral mass :math:`M_i + m_i` is the lumped mass, and
+    :math:`J_i = J_{\text{lumped},i} - m_i e_i^2`, so the spinning inertia
+    :math:`J_i + m_i e_i^2` is the steel's polar inertia.  Scalars broadcast to every
     stabiliser.  Defaults: Table 3 damping (c = 0.1 N s/m, c_t = 0.08 N m s/rad) and
     clearance δ = 0.01 m; ``radius_m`` defaults to the string's outer radius.
 
     Raises
     ------
     InputError
-        If an eccentric mass is not below its stabiliser's lumped mass.
+        If an eccentric mass is not below its stabiliser's lumped mass, or its ``m e²``
+        not below the lumped polar inertia.
+
+    Warns (:class:`~drillwhirl.errors.DrillwhirlWarning`) when an eccentric mass sits
+    outside its stabiliser (e > R).
     """
     n = red.n
     m = _per_station(eccentric_mass_kg, n, "stabilisers.eccentric_mass_kg")
@@ -271,15 +278,20 @@ def chain_from_reduction(
             raise InputError(f"stabilisers.eccentric_mass_kg[{i}]", float(m[i]),
                              f"< the lumped mass of stabiliser {i + 1} ({red.lateral_mass_kg[i]:.6g} kg): the "
                              f"eccentric mass is part of the string's mass")
+        if not m[i] * e[i] ** 2 < red.polar_inertia_kg_m2[i]:
+            raise InputError(f"stabilisers.eccentricity_m[{i}]", float(e[i]),
+                             f"m e^2 below the polar inertia {red.polar_inertia_kg_m2[i]:.6g} kg m^2 of stabiliser "
+                             f"{i + 1}: the eccentric mass is part of the string's steel")
         if not d[i] > 0:
             raise InputError(f"stabilisers.clearance_m[{i}]", float(d[i]), "a clearance > 0 m")
         if not R[i] > 0:
             raise InputError(f"stabilisers.radius_m[{i}]", float(R[i]), "a radius > 0 m")
+    check_inside(e, R)
     if names is None:
         names = tuple(f"stab {i + 1} ({z:g} m)" for i, z in enumerate(red.depths_m))
     return DiscChain(
         mass=red.lateral_mass_kg - m, eccentric_mass=m, eccentricity=e, phase=ph,
-        polar_inertia=red.polar_inertia_kg_m2.copy(), lateral_damping=c, torsional_damping=ct, radius=R,
+        polar_inertia=red.polar_inertia_kg_m2 - m * e**2, lateral_damping=c, torsional_damping=ct, radius=R,
         clearance=d, lateral_stiffness=red.stiffness_n_per_m.copy(),
         torsional_stiffness=red.torsional_stiffness_n_m_per_rad.copy(),
         contact=contact if contact is not None else ContactLaw(), names=tuple(names))

@@ -3,8 +3,9 @@ hook load applied to the reduction of :mod:`drillwhirl.reduce`.
 
 ``[contact]`` keys that a string case does not give take the string defaults declared on
 :class:`~drillwhirl.contact.wall.ContactLaw` (1e5 N/m is meaningless for lumped masses of
-15--65 t); ``[excitation] excite_mode`` tunes the unbalance pattern to that lateral mode
-(:func:`drillwhirl.model.modes.tune_to_mode`) after the reduction.
+15--65 t); ``[excitation] excite_mode`` tunes the unbalance pattern to that lateral mode after the
+reduction, carried by the eccentric masses at the case's eccentricity
+(:func:`drillwhirl.reduce.unbalance.tune_string_to_mode`).
 """
 from __future__ import annotations
 
@@ -13,10 +14,10 @@ import math
 from ..case.case import Case
 from ..errors import InputError
 from ..model.chain import DiscChain
-from ..model.modes import tune_to_mode
 from ..reduce.attrs import reduction_attrs
 from ..reduce.condense import FORMS
 from ..reduce.reduction import StringReduction, chain_from_reduction, reduce_string
+from ..reduce.unbalance import tune_string_to_mode
 
 __all__ = ["case_reduction", "reduced_chain"]
 
@@ -65,11 +66,13 @@ def case_reduction(case: Case, hook_load_n: float | None = None,
 
 
 def reduced_chain(case: Case, hook_load_n: float | None = None,
-                  stabilisers: int | None = None) -> tuple[DiscChain, dict]:
+                  stabilisers: int | None = None, excite_mode: int | None = None) -> tuple[DiscChain, dict]:
     """The disc chain of a string case and the attrs describing the reduction.
 
-    ``hook_load_n`` (N) and ``stabilisers`` override the case.  The unbalance is tuned to
-    ``[excitation] excite_mode`` when the case gives one.
+    ``hook_load_n`` (N), ``stabilisers`` and ``excite_mode`` override the case.  The
+    unbalance is tuned to that mode (or ``[excitation] excite_mode``) with the pattern in
+    the eccentric masses at the case's eccentricity
+    (:func:`~drillwhirl.reduce.unbalance.tune_string_to_mode`).
 
     Raises
     ------
@@ -78,7 +81,8 @@ def reduced_chain(case: Case, hook_load_n: float | None = None,
         which the string is buckled (naming the minimum hook load).
     """
     red, chain, st = case_reduction(case, hook_load_n, stabilisers)
-    if case.excite_mode is not None:
-        chain = tune_to_mode(chain, case.excite_mode)
+    mode = excite_mode if excite_mode is not None else case.excite_mode
+    if mode is not None:
+        chain = tune_string_to_mode(chain, mode, st["eccentricity_m"])
     attrs = reduction_attrs(red, chain, st, max(case.sweep.start_hz, case.sweep.stop_hz))
     return chain, attrs

@@ -27,11 +27,10 @@ def case_chain(case: Case, excite_mode: int | None = None, hook_load_n: float | 
     describing how it was obtained."""
     attrs: dict = {}
     if case.kind == "string":
-        chain, attrs = reduced_chain(case, hook_load_n=hook_load_n, stabilisers=stabilisers)
+        chain, attrs = reduced_chain(case, hook_load_n=hook_load_n, stabilisers=stabilisers, excite_mode=excite_mode)
     else:
-        chain = case.chain
+        chain = case.chain if excite_mode is None else tune_to_mode(case.chain, excite_mode)
     if excite_mode is not None:
-        chain = tune_to_mode(chain, excite_mode)
         attrs["excite_mode"] = int(excite_mode)
     elif case.excite_mode is not None:
         attrs["excite_mode"] = int(case.excite_mode)
