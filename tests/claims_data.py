@@ -8,6 +8,7 @@ at −(R/ρ̄)·spin, forward synchronous whirl before, the run-down staying on 
 """
 from __future__ import annotations
 
+import functools
 import json
 import math
 
@@ -19,7 +20,7 @@ from drillwhirl.case import load_case, load_string
 from drillwhirl.map import MapSpec
 from drillwhirl.map.spec import map_chains
 from drillwhirl.model.modes import lateral_modes, tune_to_mode
-from drillwhirl.model.response import contact_band
+from drillwhirl.theory.wall import wall_band_hz, wall_speed_hz
 from drillwhirl.regime.classify import BACKWARD_ROLLING, NO_CONTACT, regime_attrs, worst_regime
 from drillwhirl.report.predict import first_at_or_above, jump_window
 from drillwhirl.sweep.dataset import chain_parameters
@@ -29,6 +30,7 @@ SAVED_DT = 0.5
 PEN = 0.005                      # penetration of the synthetic rolling whirl, δ(1 + PEN)
 
 
+@functools.lru_cache(maxsize=None)
 def two_disc_chain(mode: int):
     return tune_to_mode(load_case("paper-two-disc").chain, mode)
 
@@ -142,12 +144,28 @@ def beam(count: int = 8) -> xr.Dataset:
 
 
 # --------------------------------------------------------------------------- maps
-def _map(chains, values, pname, speeds, backward, initial: str, n: int) -> xr.Dataset:
-    """A map Dataset over (speed, pname, disc) with backward whirl where ``backward[i, j]``."""
+@functools.lru_cache(maxsize=None)
+def _setup(kind: str):
+    """(speeds, values, parameter, chains, linear speeds per chain: (2X = δ, X = δ from, to))."""
+    if kind == "two_disc":
+        case, speeds, pname, values = load_case("paper-two-disc"), np.round(np.linspace(0.05, 0.30, 14), 4), \
+            "unbalance", (0.5, 1.0, 1.5, 2.0)
+    else:
+        case, speeds, pname, values = load_case("paper-drillstring"), np.round(np.linspace(0.005, 0.1, 16), 4), \
+            "hook_load", (2.2e6, 2.6e6, 3.0e6, 3.5e6)
+    chains, _, _ = map_chains(MapSpec(case=case, speeds_hz=tuple(speeds), parameter=pname, values=values))
+    lin = [(wall_speed_hz(c, 2.0), *wall_band_hz(c)) for c in chains]
+    return speeds, values, pname, chains, lin
+
+
+def _map(kind: str, backward, initial: str) -> xr.Dataset:
+    """A map Dataset over (speed, parameter, disc) with backward whirl where ``backward[i, j]``."""
+    speeds, values, pname, chains, lin = _setup(kind)
+    n = chains[0].n
     S, P = len(speeds), len(values)
-    reg = np.where(backward[:, :, None], BACKWARD_ROLLING, NO_CONTACT) * np.ones((1, 1, n), dtype=np.int8)
-    reg = reg.astype(np.int8)
+    reg = (np.where(backward[:, :, None], BACKWARD_ROLLING, NO_CONTACT) * np.ones((1, 1, n))).astype(np.int8)
     modes = np.array([np.sort(np.abs(lateral_modes(c).frequency_hz)) for c in chains])
+    lin = np.array(lin)
     ds = xr.Dataset({
         "regime": (("speed", pname, "disc"), reg, regime_attrs()),
         "worst_regime": (("speed", pname), worst_regime(reg, axis=-1), regime_attrs()),
@@ -157,23 +175,24 @@ def _map(chains, values, pname, speeds, backward, initial: str, n: int) -> xr.Da
         "lateral_mode_hz": ((pname, "mode"), modes),
         "radius_m": ((pname, "disc"), np.array([np.asarray(c.radius) for c in chains])),
         "clearance_m": ((pname, "disc"), np.array([np.asarray(c.clearance) for c in chains])),
-        "linear_contact_hz": ((pname,), np.array([contact_band(c)[0] for c in chains])),
-        "linear_contact_from_rest_hz": ((pname,), np.array([contact_band(c, 2.0)[0] for c in chains])),
+        "linear_contact_from_rest_hz": ((pname,), lin[:, 0]),
+        "linear_contact_hz": ((pname,), lin[:, 1]),
+        "linear_contact_end_hz": ((pname,), lin[:, 2]),
     }, coords={"speed": np.asarray(speeds, float), pname: np.asarray(values, float), "disc": np.arange(n),
                "mode": np.arange(1, n + 1)})
     ds.attrs.update({"drillwhirl_kind": "map", "parameter": pname, "initial": initial})
     return ds
 
 
-def _band(chains, speeds, shift_steps: int = 0, fixed_hz=None):
+def _band(kind: str, shift_steps: int = 0, fixed_hz=None):
     """backward[i, j]: from the first grid speed where the linear orbit reaches the wall
     (shifted by ``shift_steps`` grid steps, or from ``fixed_hz`` for every value) up to the
     end of the linear contact band."""
+    speeds, values, _, chains, lin = _setup(kind)
     sp = np.asarray(speeds, float)
     step = float(np.max(np.diff(sp)))
     out = np.zeros((sp.size, len(chains)), bool)
-    for j, c in enumerate(chains):
-        lo, hi = contact_band(c)
+    for j, (_, lo, hi) in enumerate(lin):
         start = first_at_or_above(sp, lo) + shift_steps * step if fixed_hz is None else fixed_hz
         if math.isfinite(start):
             out[:, j] = (sp >= start * (1 - 1e-9)) & (sp <= max(hi, start))
@@ -184,29 +203,21 @@ def two_disc_maps(*, shift_steps: int = 0, backward_from_hz: float | None = 0.05
     """(rest, backward) two-disc maps, speed × unbalance: from rest the band starts where the
     linear orbit reaches the wall (shifted by ``shift_steps``); from backward whirl every
     speed from ``backward_from_hz`` whirls backward (None: like the rest map)."""
-    case = load_case("paper-two-disc")
-    speeds = np.round(np.linspace(0.05, 0.30, 14), 4)
-    values = (0.5, 1.0, 1.5, 2.0)
-    chains, _, _ = map_chains(MapSpec(case=case, speeds_hz=tuple(speeds), parameter="unbalance", values=values))
-    rest = _band(chains, speeds, shift_steps)
+    speeds, values = _setup("two_disc")[:2]
+    rest = _band("two_disc", shift_steps)
     back = rest.copy() if backward_from_hz is None else (speeds[:, None] >= backward_from_hz) * np.ones(
         (1, len(values)), bool)
-    return (_map(chains, values, "unbalance", speeds, rest, "quiescent", 2),
-            _map(chains, values, "unbalance", speeds, back, "backward-whirl", 2))
+    return _map("two_disc", rest, "quiescent"), _map("two_disc", back, "backward-whirl")
 
 
 def string_map(*, fixed_hz: float | None = None, unsafe_low: bool = False) -> xr.Dataset:
     """The string's speed × hook-load map from rest: the backward band follows each hook
     load's linear contact speed (or starts at ``fixed_hz`` for every hook load);
     ``unsafe_low`` adds backward whirl at the lowest speed everywhere."""
-    case = load_case("paper-drillstring")
-    speeds = np.round(np.linspace(0.005, 0.1, 16), 4)
-    hooks = (2.2e6, 2.6e6, 3.0e6, 3.5e6)
-    chains, _, _ = map_chains(MapSpec(case=case, speeds_hz=tuple(speeds), parameter="hook_load", values=hooks))
-    bw = _band(chains, speeds, 0, fixed_hz)
+    bw = _band("string", 0, fixed_hz)
     if unsafe_low:
         bw[0, :] = True
-    return _map(chains, hooks, "hook_load", speeds, bw, "quiescent", 5)
+    return _map("string", bw, "quiescent")
 
 
 __all__ = ["beam", "string_map", "string_sweep", "two_disc_chain", "two_disc_maps", "two_disc_sweep"]

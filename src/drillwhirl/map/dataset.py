@@ -9,7 +9,7 @@ import xarray as xr
 from .._version import __version__
 from ..model.chain import DiscChain
 from ..model.modes import lateral_modes
-from ..model.response import contact_band
+from ..theory.wall import wall_band_hz, wall_speed_hz
 from ..regime.classify import BACKWARD, add_regimes, regime_attrs, worst_regime
 from ..sweep.runner import STEP_VARS as SV
 from .cells import STATUS_OK, CellTask
@@ -30,8 +30,9 @@ def map_dataset(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], r
     at any disc), ``worst_regime`` and ``time_step_s``; per parameter value the disc
     ``radius_m``, ``clearance_m``, the lateral natural frequencies ``lateral_mode_hz`` and
     the speeds where the linear unbalance orbit reaches the wall, ``linear_contact_hz``
-    (X = δ) and ``linear_contact_from_rest_hz`` (2X = δ), see
-    :mod:`drillwhirl.model.response`.
+    (X = δ, the first band ending at ``linear_contact_end_hz``) and
+    ``linear_contact_from_rest_hz`` (2X = δ), see
+    :mod:`drillwhirl.theory.wall`.
     """
     p = spec.param
     pname = p.name
@@ -63,11 +64,14 @@ def map_dataset(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], r
     modes = np.array([lateral_modes(c).frequency_hz for c in chains])
     data["lateral_mode_hz"] = ((pname, "mode"), modes,
                                {"units": "Hz", "long_name": "lateral natural frequency of the chain without contact"})
-    bands = {f: np.array([contact_band(c, f)[0] for c in chains]) for f in (1.0, 2.0)}
-    data["linear_contact_hz"] = ((pname,), bands[1.0], {
+    band = np.array([wall_band_hz(c) for c in chains])
+    data["linear_contact_hz"] = ((pname,), band[:, 0], {
         "units": "Hz", "long_name": "lowest speed at which the steady linear unbalance orbit reaches the clearance "
         "(X = delta at some disc; NaN: never)"})
-    data["linear_contact_from_rest_hz"] = ((pname,), bands[2.0], {
+    data["linear_contact_end_hz"] = ((pname,), band[:, 1], {
+        "units": "Hz", "long_name": "speed at which the steady linear unbalance orbit falls below the clearance again "
+        "(end of the first band from linear_contact_hz)"})
+    data["linear_contact_from_rest_hz"] = ((pname,), np.array([wall_speed_hz(c, 2.0) for c in chains]), {
         "units": "Hz", "long_name": "lowest speed at which twice the linear unbalance orbit reaches the clearance "
         "(2X = delta: the most a start from rest can reach; NaN: never)"})
     for k, v in (variables or {}).items():

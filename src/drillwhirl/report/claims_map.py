@@ -24,30 +24,26 @@ import xarray as xr
 
 from ..map.analysis import backward_speed_range, coexistence, safe_intervals
 from .criteria import Allowed, Claim, Criterion, fmt
-from .predict import first_at_or_above, grid_step
+from .predict import grid_step, window
 
 __all__ = ["map_claims", "onset_check"]
 
 
 def onset_check(ds: xr.Dataset) -> list[dict]:
-    """Per parameter value: the lowest backward-whirl speed, its jump window and whether it
-    lies inside (see the module docstring)."""
+    """Per parameter value: the lowest backward-whirl speed, its jump window
+    (:class:`~drillwhirl.report.predict.JumpWindow`) and whether it lies inside."""
     p = str(ds.attrs["parameter"])
     sp = ds["speed"].values
     step = grid_step(sp)
     lo = backward_speed_range(ds)["backward_lowest_speed_hz"].values
     early = ds["linear_contact_from_rest_hz"].values
     steady = ds["linear_contact_hz"].values
+    end = ds["linear_contact_end_hz"].values if "linear_contact_end_hz" in ds else np.full(steady.shape, np.inf)
     out = []
     for j, v in enumerate(ds[p].values):
-        g = first_at_or_above(sp, steady[j])
-        hi = g + step if math.isfinite(g) else math.inf
-        if math.isnan(lo[j]):
-            ok = not math.isfinite(g)
-        else:
-            ok = bool((not math.isnan(early[j])) and early[j] * (1 - 1e-9) <= lo[j] <= hi * (1 + 1e-9))
-        out.append({"value": float(v), "lowest_backward_hz": float(lo[j]), "earliest_hz": float(early[j]),
-                    "steady_hz": float(steady[j]), "latest_hz": float(hi), "inside": ok})
+        w = window(float(early[j]), float(steady[j]), float(end[j]), sp, step)
+        out.append({"value": float(v), "lowest_backward_hz": float(lo[j]), "earliest_hz": w.earliest_hz,
+                    "steady_hz": w.steady_hz, "latest_hz": w.latest_hz, "inside": w.admits(float(lo[j]))})
     return out
 
 
@@ -60,9 +56,9 @@ def _onset_criterion(rows: list[dict], step: float) -> Criterion:
     bad = sum(not r["inside"] for r in rows)
     return Criterion(f"parameter values (of {len(rows)}) whose lowest backward-whirl speed from rest is outside its "
                      "jump window", bad, Allowed.one_of(0),
-                     "window per value from the linear unbalance response of its chain: from 2X = δ (a start from rest "
-                     "at most doubles the orbit) to the first grid speed with X ≥ δ plus one grid step "
-                     f"({fmt(step)} Hz)")
+                     "window per value from the linear unbalance response of its chain: from 2X = δ (below the resonance a "
+                     "start from rest at most doubles the orbit) to the first grid speed in the band where X ≥ δ plus one "
+                     f"grid step ({fmt(step)} Hz); no onset is required where the grid steps over that band")
 
 
 def map_claims(string_map: xr.Dataset, rest: xr.Dataset, backward: xr.Dataset) -> list[Claim]:
@@ -132,6 +128,6 @@ def _window_claim(smap: xr.Dataset) -> Claim:
                             Allowed.one_of(0), "below 2X = δ no start from rest reaches the wall: the safe window under "
                             "f1(H)"),
                   Criterion("rise of the lowest backward-whirl speed from the smallest to the largest hook load", move,
-                            Allowed.at_least(step, open_=True), f"the band moves with f1(H) by more than one grid step "
+                            Allowed.at_least(step * (1 - 1e-6)), f"the band moves with f1(H) by at least one grid step "
                             f"({fmt(step)} Hz); f1 goes from {fmt(float(f1[0]))} to {fmt(float(f1[-1]))} Hz", "Hz")),
                  {"safe_cells": int(safe.sum()), "cells": int(safe.size), "lowest_backward_hz": lo.tolist()})

@@ -25,12 +25,12 @@ import numpy as np
 import xarray as xr
 
 from ..model.modes import lateral_modes
-from ..model.response import contact_band, wall_ratio
 from ..reduce.onset import contact_onsets
+from ..theory.wall import wall_ratio, wall_speed_hz
 from .criteria import Allowed, Claim, Criterion, fmt
 from .paper import MODE1_PROGRAMME, TABLE2_LATERAL_HZ, printed_half_unit
 from .predict import (backward_all, contact_free, grid_step, jump_window, saved_interval_s, simultaneity_s,
-                      sweep_chain)
+                      sweep_chain, window)
 
 __all__ = ["mode_claims", "no_contact_claim", "sweep_summary", "table2_claims"]
 
@@ -66,7 +66,7 @@ def sweep_summary(ds: xr.Dataset) -> dict:
     return {
         "onset_speed_hz": onset,
         "onset_step_hz": step,
-        "jump_window_hz": [win.earliest_hz, win.steady_hz, win.grid_hz, win.latest_hz],
+        "jump_window_hz": [win.earliest_hz, win.steady_hz, win.steady_end_hz, win.grid_hz, win.latest_hz],
         "contact_free_up_steps": int(pre.size),
         "forward_peak_deviation_hz": float(fwd.max()) if fwd.size else math.nan,
         "resolution_hz": res,
@@ -108,12 +108,10 @@ def table2_claims(ds: xr.Dataset) -> list[Claim]:
 
 
 def _jump_criteria(s: dict, mode: int) -> list[Criterion]:
-    early, steady, grid, latest = s["jump_window_hz"]
-    return [Criterion(f"speed of the jump (first run-up step with every disc whirling backward on the wall), mode {mode}",
-                      s["onset_speed_hz"], Allowed(early, latest),
-                      f"linear unbalance response of the run's chain: 2X = δ at {fmt(early)} Hz (a start or "
-                      f"impulsive steps at most double the orbit), X = δ at {fmt(steady)} Hz, first programme speed "
-                      f"above it {fmt(grid)} Hz, plus one speed step {fmt(s['onset_step_hz'])} Hz", "Hz")]
+    early, steady, end, grid, latest = s["jump_window_hz"]
+    w = window(early, steady, end, [grid] if math.isfinite(grid) else [], s["onset_step_hz"])
+    return [Criterion(f"speed of the jump (first run-up step with every disc whirling backward on the wall), "
+                      f"mode {mode}", s["onset_speed_hz"], Allowed(early, latest), w.derivation(), "Hz")]
 
 
 def mode_claims(s: dict | None, mode: int, label: str) -> list[Claim]:
@@ -176,11 +174,11 @@ def no_contact_claim(ds: xr.Dataset | None, s: dict | None) -> list[Claim]:
     chain = sweep_chain(ds)
     lo, hi = MODE1_PROGRAMME[0], MODE1_PROGRAMME[1]
     sp = ds["speed_hz"].values
-    pred = max(wall_ratio(chain, f) for f in sp)
-    band = contact_band(chain)
+    pred = float(np.max(wall_ratio(chain, sp)))
+    first = wall_speed_hz(chain)
     return [Claim("m2_low", "§2.2", f"mode 2 excited over the mode-1 range {fmt(lo)}–{fmt(hi)} Hz: no contact",
                   f"largest ρ/δ {fmt(s['max_rho_over_clearance'])} (linear orbit at most {fmt(pred)} δ; it would "
-                  f"reach the wall from {fmt(band[0])} Hz); largest contact fraction {fmt(s['max_contact_fraction'])}",
+                  f"reach the wall from {fmt(first)} Hz); largest contact fraction {fmt(s['max_contact_fraction'])}",
                   (Criterion("largest ρ/δ of the run (every step, every disc)", s["max_rho_over_clearance"],
                              Allowed.at_most(1.0, open_=True), "the wall is at ρ = δ"),
                    Criterion("largest contact fraction", s["max_contact_fraction"], Allowed.one_of(0.0),

@@ -1,9 +1,9 @@
 """Predictions the claims are judged against, computed from the result files alone.
 
 * the chain of a sweep (``attrs["parameters_json"]``) and its linear unbalance response
-  (:mod:`drillwhirl.model.response`): the speed band where the forward orbit reaches the
-  wall, in steady state (``X = δ``) and at most from rest or after impulsive steps
-  (``2X = δ``);
+  (:mod:`drillwhirl.theory.wall`): the speed where the forward orbit reaches the wall, in
+  steady state (``X = δ``) and at most from rest or after impulsive steps below the
+  resonance (``2X = δ``);
 * the window of the jump on a speed grid (:func:`jump_window`);
 * the simultaneity tolerance of two contact onsets (:func:`simultaneity_s`);
 * the per-step phases of a sweep (contact-free, sustained backward whirl) from the regime
@@ -19,11 +19,13 @@ import numpy as np
 import xarray as xr
 
 from ..model.chain import DiscChain
-from ..model.response import contact_band
+from ..theory.wall import wall_band_hz, wall_speed_hz
 from ..reduce.outputs import chain_from_parameters
 from ..regime.classify import BACKWARD
+from .criteria import fmt
 
-__all__ = ["JumpWindow", "backward_all", "contact_free", "first_at_or_above", "grid_step", "jump_window",
+__all__ = ["JumpWindow", "backward_all", "contact_free", "first_at_or_above", "first_in_band", "grid_step",
+           "jump_window", "window",
            "saved_interval_s", "simultaneity_s", "sweep_chain"]
 
 
@@ -45,32 +47,56 @@ def first_at_or_above(speeds, f: float) -> float:
     return float(s.min()) if s.size else math.nan
 
 
+def first_in_band(speeds, lo: float, hi: float) -> float:
+    """The lowest grid speed in the band [lo, hi] (NaN if the grid has none there)."""
+    g = first_at_or_above(speeds, lo)
+    return g if math.isfinite(g) and g <= hi * (1 + 1e-9) else math.nan
+
+
 @dataclass(frozen=True)
 class JumpWindow:
     """Where a run-up (or a map from rest) can first whirl on the wall, from the linear
-    unbalance response (:mod:`drillwhirl.model.response`) and the speed grid [Hz]."""
+    unbalance response (:mod:`drillwhirl.theory.wall`) and the speed grid [Hz].
+
+    ``latest_hz`` is infinite when no grid speed falls inside the band where the steady
+    orbit reaches the wall (the grid steps over the resonance: nothing forces contact)."""
 
     earliest_hz: float        # 2X = δ: below it even a doubled orbit misses the wall
     steady_hz: float          # X = δ: the steady forward orbit touches the wall
-    grid_hz: float            # the first grid speed at or above steady_hz
+    steady_end_hz: float      # ... and leaves it again above the resonance
+    grid_hz: float            # the first grid speed inside [steady_hz, steady_end_hz]
     step_hz: float            # grid spacing
     latest_hz: float          # grid_hz + step_hz: one step to settle into whirl on the wall
 
+    def admits(self, onset_hz: float) -> bool:
+        """Whether an onset (NaN: none on the grid) agrees with the window: none is allowed
+        only when nothing forces contact (``latest_hz`` infinite)."""
+        if math.isnan(onset_hz):
+            return math.isinf(self.latest_hz) or math.isnan(self.steady_hz)
+        return bool(math.isfinite(self.earliest_hz) and self.earliest_hz * (1 - 1e-9) <= onset_hz
+                    <= self.latest_hz * (1 + 1e-9))
+
     def derivation(self) -> str:
-        return (f"linear unbalance response: 2X = δ at {self.earliest_hz:.4g} Hz (a start from rest or the "
-                f"undamped ringing of impulsive steps at most doubles the orbit), X = δ at {self.steady_hz:.4g} Hz, "
-                f"first grid speed above it {self.grid_hz:.4g} Hz, plus one grid step {self.step_hz:.4g} Hz to "
-                "settle on the wall")
+        late = (f"first grid speed in that band {fmt(self.grid_hz)} Hz plus one grid step {fmt(self.step_hz)} Hz "
+                "to settle on the wall" if math.isfinite(self.latest_hz) else
+                "no grid speed falls in that band, so nothing forces contact")
+        return (f"linear unbalance response: 2X = δ at {fmt(self.earliest_hz)} Hz (below the resonance a start from "
+                f"rest or the ringing of impulsive steps at most doubles the orbit), X ≥ δ from "
+                f"{fmt(self.steady_hz)} to {fmt(self.steady_end_hz)} Hz, {late}")
 
 
 def jump_window(chain: DiscChain, speeds, step_hz: float | None = None) -> JumpWindow:
     """The :class:`JumpWindow` of ``chain`` on the grid ``speeds`` [Hz]."""
     step = grid_step(speeds) if step_hz is None else float(step_hz)
-    early, _ = contact_band(chain, 2.0)
-    steady, _ = contact_band(chain, 1.0)
-    g = first_at_or_above(speeds, steady)
-    return JumpWindow(early, steady, g, step, g + step)
+    early = wall_speed_hz(chain, 2.0)
+    lo, hi = wall_band_hz(chain)
+    return window(early, lo, hi, speeds, step)
 
+
+def window(early: float, lo: float, hi: float, speeds, step: float) -> JumpWindow:
+    """The :class:`JumpWindow` of given linear speeds on the grid ``speeds``."""
+    g = first_in_band(speeds, lo, hi)
+    return JumpWindow(early, lo, hi, g, step, g + step if math.isfinite(g) else math.inf)
 
 def saved_interval_s(ds: xr.Dataset) -> float:
     """Interval of the saved time series [s] (the resolution of onset times)."""
