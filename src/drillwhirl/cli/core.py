@@ -134,11 +134,14 @@ def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, metho
     ckpt = checkpoint or str(outp) + ".ckpt"
     run_over = {"dt_s": dt_v, "method": method, "rtol": rtol, "samples_per_s": samples_per_s,
                 "save_samples_per_s": save_samples_per_s}
+    given = {"dwell_s": (dwell, "--dwell"), "samples_per_s": (samples_per_s, "--samples-per-s"),
+             "save_samples_per_s": (save_samples_per_s, "--save-samples-per-s")}
+    fields = {k: name for k, (v, name) in given.items() if v is not None}
     try:
         ds = run_case_sweep(c, excite_mode=excite_mode, spec=spec, run_over=run_over, hook_load_n=h,
                             stabilisers=stabilisers, allow_unstable=allow_unstable_dt, adapt_dt=adapt_dt,
-                            progress=progress,
-                            checkpoint=ckpt, resume=resume)
+                            progress=progress, checkpoint=ckpt, resume=resume, fields=fields, out=str(outp),
+                            log=lambda line: click.echo(line, err=True))
     except DivergenceError as exc:
         if getattr(exc, "partial", None) is not None:
             part = outp.with_name(outp.stem + ".partial" + outp.suffix)

@@ -1,8 +1,9 @@
 """``drillwhirl`` command-line entry point: a thin shell over the library.
 
 Each command lives in its own module of :mod:`drillwhirl.cli` and is registered here.
-Errors a user can cause (:class:`~drillwhirl.errors.DrillwhirlError`) are printed as one
-line on stderr with exit status 2 -- never a traceback.
+Errors a user can cause (:class:`~drillwhirl.errors.DrillwhirlError`) and running out of
+memory (:class:`MemoryError`) are printed as one line on stderr with exit status 2 --
+never a traceback.
 """
 from __future__ import annotations
 
@@ -30,6 +31,11 @@ class _Group(click.Group):
             return super().invoke(ctx)
         except DrillwhirlError as exc:
             click.echo(f"error: {exc}", err=True)
+            ctx.exit(2)
+        except MemoryError as exc:    # NumPy's _ArrayMemoryError too: never a traceback
+            detail = str(exc).splitlines()[0] if str(exc) else "an allocation failed"
+            click.echo(f"error: out of memory ({detail}); use a shorter dwell, a lower sampling rate or a smaller "
+                       "grid (the run estimates its memory before it starts)", err=True)
             ctx.exit(2)
 
 

@@ -108,12 +108,18 @@ def averaged_spectra(x: np.ndarray, y: np.ndarray, fs: float, opts: SpectrumOpti
     return f1, ax.T, f2, az.T
 
 
-def peak_frequency(freq: np.ndarray, amp: np.ndarray, min_abs_hz: float = 0.0) -> np.ndarray:
-    """Frequency of the largest peak of each row of ``amp`` [Hz], refined by a parabola
-    through the log-amplitudes of the three bins around the maximum.  Bins with
-    |f| < ``min_abs_hz`` are ignored (removes the static offset)."""
+def peak(freq: np.ndarray, amp: np.ndarray, min_abs_hz: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Frequency [Hz] and amplitude of the largest peak of each row of ``amp``, both refined
+    by the parabola through the log-amplitudes of the three bins around the maximum.
+
+    A Hann-windowed line between two bins is read up to ~4 % low at the nearest bin
+    (scalloping; 2x zero-padding); the vertex of the log-parabola (exact for a Gaussian
+    window, within ~0.3 % for Hann) recovers both its frequency and its height.  Bins with
+    |f| < ``min_abs_hz`` are ignored (removes the static offset).  Rows without a positive
+    bin give NaN."""
     amp = np.atleast_2d(amp)
-    out = np.full(amp.shape[0], np.nan)
+    f_out = np.full(amp.shape[0], np.nan)
+    a_out = np.full(amp.shape[0], np.nan)
     mask = np.abs(freq) >= min_abs_hz
     idx_all = np.flatnonzero(mask)
     df = freq[1] - freq[0] if freq.size > 1 else 0.0
@@ -122,11 +128,18 @@ def peak_frequency(freq: np.ndarray, amp: np.ndarray, min_abs_hz: float = 0.0) -
         if a.size == 0 or not np.any(a > 0):
             continue
         j = idx_all[int(np.argmax(a))]
-        f = freq[j]
+        f, height = freq[j], amp[r, j]
         if 0 < j < freq.size - 1 and amp[r, j - 1] > 0 and amp[r, j + 1] > 0:
             la, lb, lc = np.log(amp[r, j - 1]), np.log(amp[r, j]), np.log(amp[r, j + 1])
             den = la - 2 * lb + lc
             if den < 0:
-                f = f + 0.5 * (la - lc) / den * df
-        out[r] = f
-    return out
+                shift = 0.5 * (la - lc) / den
+                f = f + shift * df
+                height = float(np.exp(lb - 0.25 * (la - lc) * shift))
+        f_out[r], a_out[r] = f, height
+    return f_out, a_out
+
+
+def peak_frequency(freq: np.ndarray, amp: np.ndarray, min_abs_hz: float = 0.0) -> np.ndarray:
+    """Frequency of the largest peak of each row of ``amp`` [Hz] (see :func:`peak`)."""
+    return peak(freq, amp, min_abs_hz)[0]

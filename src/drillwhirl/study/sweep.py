@@ -13,6 +13,7 @@ from ..model.chain import DiscChain
 from ..model.modes import tune_to_mode
 from ..model.stability import auto_time_step, check_time_step, stability_report
 from ..reduce.outputs import add_string_outputs
+from ..sweep.budget import check_run, estimate_run
 from ..sweep.options import RunOptions
 from ..sweep.programme import SweepSpec
 from ..sweep.runner import run_programme
@@ -61,11 +62,17 @@ def run_case_sweep(case: Case, *, excite_mode: int | None = None, spec: SweepSpe
                    run_over: dict | None = None, hook_load_n: float | None = None, stabilisers: int | None = None,
                    allow_unstable: bool = False, adapt_dt: bool = False, progress=False,
                    checkpoint: str | None = None,
-                   resume: bool = False, chain: DiscChain | None = None):
+                   resume: bool = False, chain: DiscChain | None = None, fields: dict | None = None,
+                   out: str | None = None, log=None):
     """Run the sweep of ``case`` and return its Dataset (with case attrs).
 
     ``run_over`` replaces ``[run]`` keys (``dt_s``, ``method``, ``rtol``, ``samples_per_s``,
-    ...; None keeps the case's value)."""
+    ...; None keeps the case's value).  Before anything is integrated the run's memory,
+    result file and integrator steps are estimated (:mod:`drillwhirl.sweep.budget`): a run
+    that cannot fit is refused with an :class:`InputError` naming the option (``fields``
+    maps ``dwell_s``, ``samples_per_s``, ``save_samples_per_s`` to the names the user gave,
+    e.g. ``--dwell``; ``out`` is the result file, whose disk is checked), and the cost of a
+    large one is passed to ``log`` (one line) before it starts."""
     spec = spec or case.sweep
     steps = spec.steps()
     if chain is None:
@@ -91,6 +98,10 @@ def run_case_sweep(case: Case, *, excite_mode: int | None = None, spec: SweepSpe
             dt = new
             opts = replace(opts, solver=replace(opts.solver, dt=new))
     _warn_suspicious(chain, dt, opts, spec, fmax)
+    budget = estimate_run(chain, steps, opts)
+    check_run(budget, fields, out)
+    if log is not None and budget.large:
+        log(f"this run: {budget.describe()}")
     attrs.update({"dt_s": float(dt), "sweep_start_hz": spec.start_hz, "sweep_stop_hz": spec.stop_hz,
                   "sweep_step_hz": spec.step_hz, "sweep_dwell_s": spec.dwell_s, "sweep_direction": spec.direction,
                   "case_source": case.source})
