@@ -81,7 +81,8 @@ def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, sched
                    stabilisers=n_stab, excite_mode=mode, run={"dt_s": dt_s})
     logging.getLogger("distributed").setLevel(logging.ERROR)    # the in-process scheduler's INFO lines
     cells = cells_path(outp)
-    ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress)
+    ds = run_map(spec, cells, serial=serial, workers=n_workers, scheduler=scheduler, progress=progress,
+                 log=lambda line: click.echo(line, err=True))
     write_dataset(ds, outp)
     prov = json.loads(ds.attrs["provenance_json"])
     n_safe = int(ds["safe"].values.sum())

@@ -48,7 +48,8 @@ def cells_path(out: str | os.PathLike) -> Path:
 
 def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bool = False,
             workers: int | None = None, scheduler: str | None = None, client=None, progress: bool = False,
-            on_cell: Callable[[CellTask, dict], None] | None = None) -> xr.Dataset:
+            on_cell: Callable[[CellTask, dict], None] | None = None,
+            log: Callable[[str], None] | None = None) -> xr.Dataset:
     """Compute (or resume) the map of ``spec`` and return its Dataset.
 
     Parameters
@@ -64,8 +65,18 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
         A tqdm bar counting cells.
     on_cell : callable, optional
         ``on_cell(task, result)`` after each cell is stored (on the driver).
+    log : callable, optional
+        Receives one line with the cost of a large map before its cells are built.
+
+    Raises
+    ------
+    InputError
+        For bad input, or a map that cannot fit in memory or on the disk
+        (:mod:`drillwhirl.map.budget`), before any cell is built.
     """
-    tasks, chains, case_attrs, variables = build_tasks(spec)
+    n_workers = 1 if serial else (workers or os.cpu_count() or 1)
+    tasks, chains, case_attrs, variables = build_tasks(spec, workers=n_workers, cells=cells, log=log,
+                                                       progress=progress)
     tmp = None
     if cells is None:
         tmp = tempfile.TemporaryDirectory(prefix="drillwhirl-map-")

@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import Callable
 
 import numpy as np
+from tqdm import tqdm
 
 from ..case.case import Case
 from ..errors import InputError
@@ -23,6 +25,7 @@ from ..schema import get_option
 from ..spectrum.averaged import SpectrumOptions
 from ..study.sweep import case_chain
 from ..sweep.options import RunOptions
+from .budget import QUIET_CELLS, check_map, estimate_map
 from .cells import CellTask, make_task
 from .params import MapParameter, get_parameter
 
@@ -151,9 +154,22 @@ def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
     return chains, attrs, variables
 
 
-def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict, dict]:
+def _n_disc(spec: MapSpec) -> int:
+    case = spec.case
+    if case.kind == "string":
+        return int(spec.stabilisers) if spec.stabilisers is not None else int(case.stabilisers.n)
+    return int(case.chain.n)
+
+
+def build_tasks(spec: MapSpec, *, workers: int = 1, cells=None, log: Callable[[str], None] | None = None,
+                progress: bool = False) -> tuple[list[CellTask], list[DiscChain], dict, dict]:
     """Every cell of the map (speed-major order), the chains, map attrs and per-value
     variables (see :func:`map_chains`), checked before anything runs.
+
+    Before a chain is built the grid's memory and cell files are estimated for ``workers``
+    worker processes and the cell folder ``cells`` (:mod:`drillwhirl.map.budget`); a map
+    that cannot fit is refused.  The cost of a large map goes to ``log`` (one line) and,
+    with ``progress``, a bar counts the cells as they are prepared.
 
     Raises InputError / StabilityError for bad input (no cell is computed then)."""
     if spec.initial not in INITIAL_KINDS:
@@ -165,21 +181,39 @@ def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict, d
         raise InputError("--speeds", speeds.tolist(), "speeds > 0 Hz")
     if len(spec.values) == 0:
         raise InputError("--param", spec.parameter, "at least one value")
+    values_field = "--hook-loads" if spec.parameter == "hook_load" else "--param"
     for v in spec.values:
-        spec.param.check(float(v), "--hook-loads" if spec.parameter == "hook_load" else "--param")
+        spec.param.check(float(v), values_field)
     dwell = spec.dwell()
     if not (math.isfinite(dwell) and dwell > 0):
         raise InputError("--dwell", dwell, "a duration > 0 s")
-    chains, attrs, variables = map_chains(spec)
     run = spec.run_options()
+    budget = estimate_map(speeds.size, len(spec.values), _n_disc(spec), dwell, run.samples_per_s, run.solver.dt,
+                          workers)
+    check_map(budget, "--speeds", values_field, "--dwell", cells)
+    chains, attrs, variables = map_chains(spec)
+    if run.solver.dt is None and run.solver.method == "rk4":
+        budget = replace(budget, dt_s=min(auto_time_step(ch, float(speeds.max())) for ch in chains))
+    if log is not None and budget.large:
+        log(f"this map: {budget.describe()}")
+    bar = tqdm(total=budget.cells, unit="cell", desc="preparing cells", dynamic_ncols=True, leave=False) \
+        if progress and budget.cells > QUIET_CELLS else None
     tasks = []
-    for i, sp in enumerate(speeds):
-        for j, (v, ch) in enumerate(zip(spec.values, chains)):
-            opts = run.override(initial=spec.initial,
-                                initial_offset_m=spec.initial_offset_fraction * float(np.min(ch.clearance)))
-            dt = opts.solver.dt if opts.solver.dt is not None else auto_time_step(ch, float(sp))
-            opts = replace(opts, solver=replace(opts.solver, dt=dt))
-            if opts.solver.method == "rk4":
-                check_time_step(ch, dt, float(sp))
-            tasks.append(make_task(i, j, float(sp), float(v), ch, opts, dwell))
+    per_value = [run.override(initial=spec.initial,
+                              initial_offset_m=spec.initial_offset_fraction * float(np.min(ch.clearance)))
+                 for ch in chains]
+    try:
+        for i, sp in enumerate(speeds):
+            for j, (v, ch) in enumerate(zip(spec.values, chains)):
+                opts = per_value[j]
+                dt = opts.solver.dt if opts.solver.dt is not None else auto_time_step(ch, float(sp))
+                opts = replace(opts, solver=replace(opts.solver, dt=dt))
+                if opts.solver.method == "rk4":
+                    check_time_step(ch, dt, float(sp))
+                tasks.append(make_task(i, j, float(sp), float(v), ch, opts, dwell))
+            if bar is not None:
+                bar.update(len(chains))
+    finally:
+        if bar is not None:
+            bar.close()
     return tasks, chains, attrs, variables
