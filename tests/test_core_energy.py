@@ -136,22 +136,40 @@ def test_energy_balance_with_wall_dashpot_keeps_rk4_order(paper_chain):
 
 
 # ----------------------------------------------------------------------------- friction
+def slip_speed(U, psid, radius):
+    """V_rel of each disc recomputed here from the state, independently of ``observe``:
+    the contact point moves with the spin, (Ψ̇ + θ̇) R, plus the tangential speed of the
+    centre, (x ẏ − y ẋ)/ρ (PHYSICS.md, Eq. 13 corrected)."""
+    n = radius.size
+    x, y = U[:, :n], U[:, n:2 * n]
+    vx, vy, w = U[:, 3 * n:4 * n], U[:, 4 * n:5 * n], U[:, 5 * n:6 * n]
+    rho = np.hypot(x, y)
+    return (psid[:, None] + w) * radius + np.where(rho > 0, (x * vy - y * vx) / np.where(rho > 0, rho, 1.0), 0.0)
+
+
 def test_friction_power_never_positive(paper_chain):
-    """F_t·V_rel ≤ 0 at every output sample of a contact run with the full paper wall,
-    the friction work W_f never increases, and in sliding (|V_rel| > 3 V_0) the friction
-    is Coulomb: opposite to the slip with |F_t| = μ_d tanh(|V_rel|/V_0) F_n."""
+    """F_t·V_rel ≤ 0 at every output sample of a contact run with the full paper wall, with
+    V_rel recomputed in this test from the state (not taken from ``observe``); the friction
+    work W_f carried by the state never increases and equals the integral of that power
+    (trapezoid over 1 ms samples); in sliding (|V_rel| > 3 V_0) the friction is Coulomb:
+    opposite to the slip with |F_t| = μ_d tanh(|V_rel|/V_0) F_n."""
     tr, t, U, psi, psid, E, prob = run(paper_chain, 2e-4, 30.0, alpha=2 * math.pi * 0.01, samples_per_s=1000.0)
     obs = observe(U, psi, psid, prob.args)
-    fn, ft, vrel = obs["fn"], obs["ft"], obs["vrel"]
+    fn, ft = obs["fn"], obs["ft"]
+    vrel = slip_speed(U, psid, np.asarray(paper_chain.radius, float))
+    np.testing.assert_allclose(obs["vrel"], vrel, rtol=1e-9, atol=1e-15)   # observe agrees with the formula
     contact = fn > 0
     assert contact.mean() > 0.1 and np.abs(ft).max() > 0
-    assert np.all(ft * vrel <= 0.0)
+    assert np.all(ft * vrel <= 1e-12 * np.abs(ft) * paper_chain.contact.slip_velocity)
     assert np.all(np.diff(U[:, 12]) <= 0.0)
+    power = (ft * vrel).sum(axis=1)
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(t))])
+    np.testing.assert_allclose(U[:, 12] - U[0, 12], work, rtol=0, atol=2e-3 * abs(U[-1, 12] - U[0, 12]))
     mu, v0 = paper_chain.contact.friction, paper_chain.contact.slip_velocity
     sliding = contact & (np.abs(vrel) > 3 * v0)
     assert sliding.sum() >= 20
     assert np.all(np.sign(ft[sliding]) == -np.sign(vrel[sliding]))
-    np.testing.assert_allclose(np.abs(ft[sliding]), mu * np.tanh(np.abs(vrel[sliding]) / v0) * fn[sliding], rtol=1e-12)
+    np.testing.assert_allclose(np.abs(ft[sliding]), mu * np.tanh(np.abs(vrel[sliding]) / v0) * fn[sliding], rtol=1e-9)
     # the wall only pushes
     assert np.all(fn >= 0)
 

@@ -8,6 +8,10 @@ frequency resolution is 2.5 / (dwell/2) (``spectrum_resolution_hz``: 0.01 Hz for
 better than one resolution cell.  Rolling without slip on a wall at ρ = δ gives
 Ω_whirl = −(R/δ)Ω exactly; the departures are the penetration (ρ̄−δ)/δ and the slip
 |V_rel|/(δ Ω_whirl), both measured in the same step, and they are added to the bound.
+The slip allowance is capped at SLIP_CAP = 2 % of the rolling whirl frequency: the tanh
+law lets a rolling disc slip by a V_0-sized amount (0.2–5 % of RΩ measured, median ~1 %,
+docs/maps.md), but a bound that grew with whatever slip the run shows would pass a disc
+that slips instead of rolling; more slip than the cap must fail these tests.
 """
 import math
 
@@ -25,13 +29,17 @@ R_OVER_DELTA = 0.05 / 0.01           # Table 1
 FULL = 0.99                          # "continuous contact": wall pushing in >= 99 % of the analysed samples
 
 
+SLIP_CAP = 0.02                      # largest slip allowance, relative to the rolling whirl (module doc)
+
+
 def kinematic_bound(ds, k, i):
-    """|Ω_whirl − (−(R/δ)Ω)|/2π allowed by the measured penetration and slip [Hz]."""
+    """|Ω_whirl − (−(R/δ)Ω)|/2π allowed by the measured penetration and slip [Hz], the slip
+    part capped at SLIP_CAP of the rolling whirl frequency."""
     speed = float(ds.speed_hz[k])
     pen = float(ds.rho_mean_over_clearance[k, i]) - 1.0
     slip = float(ds.slip_mean_m_per_s[k, i])
     delta = float(ds.clearance_m[i])
-    return R_OVER_DELTA * speed * abs(pen) + slip / (2 * math.pi * delta)
+    return R_OVER_DELTA * speed * abs(pen) + min(slip / (2 * math.pi * delta), SLIP_CAP * R_OVER_DELTA * speed)
 
 
 def onset_index(ds, steps):

@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 
 from drillwhirl.map import MapSpec, build_tasks, run_cell, run_map
+from waiting import wait_until
 
 SPEEDS = (0.1, 0.14, 0.18, 0.22)
 VALUES = (0.5, 1.0, 2.0)
@@ -73,9 +74,7 @@ def test_a_killed_worker_does_not_change_the_map(spec, serial_map, client, tmp_p
     ds = run_map(spec, tmp_path / "c", client=client, on_cell=kill_one)
     assert killed
     _same(ds, serial_map)
-    deadline = time.time() + 30                                # the nanny restarts the worker
-    while len(client.scheduler_info()["workers"]) < 2 and time.time() < deadline:
-        time.sleep(0.2)
+    client.wait_for_workers(2, timeout=30)                     # the nanny restarts the worker
     assert killed[0] not in set(client.run(os.getpid).values())
 
 
@@ -86,14 +85,9 @@ def test_killed_driver_resumes_computing_only_missing_cells(tmp_path, spec):
     cmd = [str(exe), "map", "paper-two-disc", "--speeds", "0.1:0.22:4", "--param", "unbalance=0.5:2:3",
            "--dwell", "1500", "--workers", "2", "--no-progress", "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True)
-    try:
-        deadline = time.time() + 90
-        while time.time() < deadline:
-            done = list(cells.glob("*.npz")) if cells.is_dir() else []
-            if len(done) >= 3 or proc.poll() is not None:
-                break
-            time.sleep(0.02)
-        assert proc.poll() is None, "the map finished before it could be interrupted"
+    try:    # kill the driver as soon as three cells are stored
+        wait_until(lambda: cells.is_dir() and len(list(cells.glob("*.npz"))) >= 3, "three stored cells",
+                   timeout_s=90, proc=proc)
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
     finally:

@@ -10,7 +10,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +23,7 @@ from drillwhirl.cli.main import main
 from drillwhirl.errors import DivergenceError, InputError, StabilityError
 from drillwhirl.netcdf import open_dataset
 from drillwhirl.study import run_case_sweep, sweep_spec
+from waiting import wait_until
 
 PRESET = (Path(__file__).resolve().parents[1] / "src/drillwhirl/case/presets/paper-two-disc.toml").read_text()
 
@@ -194,13 +194,12 @@ def test_sigkill_then_resume_equals_uninterrupted(tmp_path):
     out = tmp_path / "run.nc"
     ckpt = Path(str(out) + ".ckpt")
     p = subprocess.Popen(_sweep_cmd(out), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    t0 = time.time()
-    while time.time() - t0 < 120:
-        if len(list(ckpt.glob("step_*.npz"))) >= 5:
-            break
-        time.sleep(0.05)
-    os.kill(p.pid, signal.SIGKILL)
-    p.wait()
+    try:    # kill as soon as the checkpoint holds five finished steps and where to continue
+        wait_until(lambda: (ckpt / "state.npz").is_file() and len(list(ckpt.glob("step_*.npz"))) >= 5,
+                   "a checkpoint with five finished steps", timeout_s=120, proc=p)
+    finally:
+        os.kill(p.pid, signal.SIGKILL)
+        p.wait()
     done = len(list(ckpt.glob("step_*.npz")))
     assert 5 <= done < 22, "the kill must land in the middle of the run"
     assert not out.exists()

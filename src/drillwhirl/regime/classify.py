@@ -9,9 +9,14 @@ Decision order (the first rule that matches wins):
 
 1. **undetermined** (−1): the contact fraction is missing (NaN), e.g. a diverged cell.
 2. **stick-slip** (5): the disc's spin stalls while the drive turns,
-   ``spin_min ≤ stall_spin_ratio · speed`` (``speed > 0``).  Torsional stick-slip is
-   checked first because it overrides whatever the disc does laterally: the spin, and
-   with it the rolling relation, is no longer steady.
+   ``spin_min ≤ stall_spin_ratio · speed`` (``speed > 0``), *and* the wall touches the
+   chain somewhere in that step (the largest contact fraction of the chain's discs is
+   above ``no_contact_fraction``).  Torsional stick-slip is checked first because it
+   overrides whatever the disc does laterally: the spin, and with it the rolling relation,
+   is no longer steady.  Without wall friction nothing can stall the spin: a dip of a
+   contact-free chain is free torsional vibration, e.g. the undamped ringing that an
+   impulsive speed step leaves in a string with Table 3's damping (ratios ~1e-6), which
+   swings the spin by ±60 % for ever; it is not stick-slip.
 3. **no contact** (0): ``contact_fraction ≤ no_contact_fraction``.  Without a wall force
    the steady unbalance response is forward synchronous whirl.
 4. **impacts** (1): ``contact_fraction < sustained_contact_fraction``: the disc leaves
@@ -94,8 +99,8 @@ class RegimeThresholds:
         [-].  Default 0.1 (rolling: κ = 0.95-1.0; slipping: 0.83-0.89).
     stall_spin_ratio : float
         Stick-slip when the smallest spin of the step is at or below this fraction of
-        the drive speed [-].  Default 0.1: the spin falls by 90 % or reverses.  Steady
-        whirl regimes of the two-disc model dip by at most ~45 %.
+        the drive speed [-], with the wall touching the chain.  Default 0.1: the spin falls
+        by 90 % or reverses.  Steady whirl regimes of the two-disc model dip by at most ~45 %.
     """
 
     no_contact_fraction: float = 1e-3
@@ -120,7 +125,7 @@ class RegimeThresholds:
 
 
 def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_min_hz, speed_hz, radius_m,
-             clearance_m, thresholds: RegimeThresholds | None = None) -> np.ndarray:
+             clearance_m, thresholds: RegimeThresholds | None = None, chain_contact_fraction=None) -> np.ndarray:
     """Regime codes (int8) of broadcastable arrays of per-step quantities.
 
     Parameters
@@ -138,15 +143,19 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
     radius_m, clearance_m : array_like
         Disc radius R and radial clearance δ [m].
     thresholds : RegimeThresholds, optional
+    chain_contact_fraction : array_like, optional
+        The largest contact fraction over the chain's discs in the same step or cell [-]
+        (default: the disc's own); stick-slip needs it above ``no_contact_fraction``.
 
     Returns
     -------
     ndarray of int8, the broadcast shape; codes as in :data:`REGIMES`.
     """
     th = thresholds or RegimeThresholds()
-    cf, w, slip, smean, smin, sp, R, d = np.broadcast_arrays(
+    cc = contact_fraction if chain_contact_fraction is None else chain_contact_fraction
+    cf, w, slip, smean, smin, sp, R, d, cc = np.broadcast_arrays(
         *(np.asarray(a, dtype=float) for a in (contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz,
-                                               spin_min_hz, speed_hz, radius_m, clearance_m)))
+                                               spin_min_hz, speed_hz, radius_m, clearance_m, cc)))
     out = np.full(cf.shape, FORWARD_RUB, dtype=np.int8)
     with np.errstate(invalid="ignore", divide="ignore"):
         surface = 2.0 * math.pi * R * np.abs(smean)
@@ -154,7 +163,7 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
         kin = -w * d / (R * smean)
         backward = w <= -th.backward_whirl_ratio * np.abs(sp)
         rolling = (slip_ratio <= th.rolling_slip_ratio) & (np.abs(kin - 1.0) <= th.rolling_whirl_tolerance)
-        stall = (sp > 0) & (smin <= th.stall_spin_ratio * sp)
+        stall = (sp > 0) & (smin <= th.stall_spin_ratio * sp) & (cc > th.no_contact_fraction)
     out[backward & rolling] = BACKWARD_ROLLING
     out[backward & ~rolling] = BACKWARD_SLIPPING
     out[cf < th.sustained_contact_fraction] = IMPACTS
@@ -230,7 +239,9 @@ def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.Da
     dims = ds["contact_fraction"].dims
     arrs = [_aligned(ds[k], dims) for k in REQUIRED[:5]]
     arrs += [_aligned(_speed(ds), dims), _aligned(ds["radius_m"], dims), _aligned(ds["clearance_m"], dims)]
-    codes = classify(*arrs, thresholds=thresholds)
+    cf = ds["contact_fraction"]
+    chain_cf = _aligned(cf.max("disc"), dims) if "disc" in cf.dims else None
+    codes = classify(*arrs, thresholds=thresholds, chain_contact_fraction=chain_cf)
     codes = np.broadcast_to(codes, tuple(ds["contact_fraction"].shape)).astype(np.int8)
     return xr.DataArray(codes, dims=dims, coords={k: v for k, v in ds["contact_fraction"].coords.items()},
                         attrs=regime_attrs(thresholds))
