@@ -98,6 +98,8 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
 @case_option("--step", get_option(SweepSpec, "step_hz"), help="Speed increment (Hz or rpm).")
 @case_option("--dwell", get_option(SweepSpec, "dwell_s"), help="Time at each speed (s).")
 @case_option("--direction", get_option(SweepSpec, "direction"), choice=True)
+@case_option("--transition", get_option(SweepSpec, "transition_s"),
+             help="Ramp each speed change over this time (s) instead of the paper's impulsive steps.")
 @case_option("--dt", get_option(SolverOptions, "dt"), help="Time step (s) of rk4; 'auto' (default) picks a safe one.")
 @case_option("--method", get_option(SolverOptions, "method"), choice=True)
 @case_option("--rtol", get_option(SolverOptions, "rtol"), type=float)
@@ -112,14 +114,15 @@ def modes(case_name: str, excite_mode, hook_load, as_json: bool) -> None:
 @click.option("--adapt-dt", is_flag=True, help="Replace an unstable --dt by the automatic step instead of refusing.")
 @click.option("--progress/--no-progress", default=True, help="Show a progress bar.")
 @click.option("--out", required=True, help="Result file (netCDF, .nc).")
-def sweep(case_name, excite_mode, start, stop, step, dwell, direction, dt, method, rtol, samples_per_s,
+def sweep(case_name, excite_mode, start, stop, step, dwell, direction, transition, dt, method, rtol, samples_per_s,
           save_samples_per_s, hook_load, stabilisers, checkpoint, resume, allow_unstable_dt, adapt_dt, progress,
           out) -> None:
     """Run a stepped speed sweep (run-up, run-down) and write the result Dataset."""
     outp = netcdf_out(out)
     c = load_case(case_name)
     spec = sweep_spec(c, start_hz=_speed(start, "--start"), stop_hz=_speed(stop, "--stop"),
-                      step_hz=_speed(step, "--step"), dwell_s=_time(dwell, "--dwell"), direction=direction)
+                      step_hz=_speed(step, "--step"), dwell_s=_time(dwell, "--dwell"), direction=direction,
+                      transition_s=_time(transition, "--transition"))
     dt_v = None
     if dt is not None and dt != "auto":
         dt_v = parse_quantity(dt, "time", "--dt")
