@@ -25,12 +25,16 @@ from drillwhirl.cli import core as cli_core
 from drillwhirl.cli.main import main
 from drillwhirl.errors import DrillwhirlWarning, InputError
 from drillwhirl.map import MapSpec, build_tasks
+from drillwhirl.integrate.solver import SolverOptions
 from drillwhirl.model.stability import auto_time_step
 from drillwhirl.regime.classify import STICK_SLIP, classify
 from drillwhirl.study import case_chain, case_reduction
 from drillwhirl.sweep.budget import check_run, estimate_run
 from drillwhirl.sweep.programme import SpeedStep
+from drillwhirl.sweep.options import RunOptions
 from drillwhirl.sweep.runner import run_programme
+from drillwhirl.theory.linear import steady_response
+from drillwhirl.theory.params import stack
 
 
 @pytest.fixture(scope="module")
@@ -167,3 +171,52 @@ def test_a_memory_error_is_one_line_not_a_traceback(monkeypatch, tmp_path):
     assert r.exit_code == 2
     lines = [ln for ln in r.output.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("error: out of memory (Unable to allocate 149. GiB"), r.output
+
+
+# ----------------------------------------------------------------------------- the runner
+def test_a_programme_of_unequal_dwells_is_refused_before_integrating(string_case):
+    """It used to run every step and then crash building the Dataset (the frequency grid
+    of the first step does not fit the others)."""
+    chain = load_case("paper-two-disc").chain
+    steps = (SpeedStep(0.1, 200.0, "up"), SpeedStep(0.12, 300.0, "up"))
+    t0 = time.monotonic()
+    with pytest.raises(InputError, match=r"sweep.steps\[1\].dwell_s = 300.0"):
+        run_programme(chain, steps)
+    assert time.monotonic() - t0 < 5.0          # refused, not integrated for 500 s of simulated time
+
+
+def test_the_peak_amplitude_is_refined_like_the_frequency(paper_chain):
+    """A forward orbit of known radius (the linear unbalance response, contact off) at a
+    speed between two spectral bins: the nearest bin reads up to ~4 % low, the refined peak
+    within 0.5 %."""
+    chain = paper_chain.with_contact(enabled=False)
+    f = 0.123                                    # half-way between two bins of the 0.002 Hz grid
+    opts = RunOptions(solver=SolverOptions("rk4", dt=auto_time_step(chain, f)))
+    ds = run_programme(chain, (SpeedStep(f, 1250.0, "hold"),), opts)
+    X = np.abs(steady_response(stack(chain), np.array([2 * np.pi * f]))[0][0])
+    bins = ds.frequency_full.values
+    j = int(np.argmin(np.abs(bins - f)))
+    assert abs(bins[j] - f) > 0.2 * (bins[1] - bins[0])      # really between bins
+    np.testing.assert_allclose(ds.peak_amplitude_m.values[0], X, rtol=5e-3)
+
+
+def test_a_smooth_transition_keeps_the_string_from_ringing(string_case):
+    """With impulsive steps the contact-free string's spin swings far below the drive speed;
+    a 30 s transition ramp (the torsional modes are 1.4-17 Hz) leaves it within a few %."""
+    chain, _ = case_chain(string_case)
+    opts = string_case.run.override()
+    opts = replace(opts, solver=replace(opts.solver, dt=auto_time_step(chain, 0.02)))
+    sharp = run_programme(chain, (SpeedStep(0.01, 400.0, "up"), SpeedStep(0.02, 400.0, "up")), opts)
+    smooth = run_programme(chain, (SpeedStep(0.01, 400.0, "up"), SpeedStep(0.02, 400.0, "up", transition_s=30.0)),
+                           opts)
+
+    def dip(ds):
+        return float(np.min(ds.spin_min_hz.values[1] / ds.speed_hz.values[1]))
+
+    assert dip(sharp) < 0.7
+    assert dip(smooth) > 0.97
+    assert smooth.drive_speed_hz.values[-1] == pytest.approx(0.02)
+    # the drive angle and speed are continuous through the ramp
+    t, w = smooth.time.values, smooth.drive_speed_hz.values
+    ramp = (t > 400.0) & (t < 430.0)
+    assert np.all(np.diff(w[ramp]) > 0) and w[ramp].min() >= 0.01 and w[ramp].max() <= 0.02

@@ -50,8 +50,8 @@ def cluster(tmp_path_factory):
     log = open(d / "cluster.log", "w")
     try:
         sched = subprocess.Popen([DASK, "scheduler", "--host", "127.0.0.1", "--port", "0", "--no-dashboard",
-                                  "--scheduler-file", str(sched_file)], stdout=log, stderr=subprocess.STDOUT,
-                                 cwd=d)
+                                  "--scheduler-file", str(sched_file)], stdout=log, stderr=subprocess.STDOUT, cwd=d,
+                                 start_new_session=True)
         procs.append(sched)
         info = wait_until(lambda: sched_file.is_file() and json.loads(sched_file.read_text() or "{}"),
                           "the scheduler file", timeout_s=60, proc=sched)
@@ -61,7 +61,7 @@ def cluster(tmp_path_factory):
         for k in range(2):
             w = subprocess.Popen([DASK, "worker", address, "--nthreads", "1", "--no-nanny", "--no-dashboard",
                                   "--name", f"w{k}", "--local-directory", str(d / f"w{k}")], stdout=log,
-                                 stderr=subprocess.STDOUT, cwd=d)
+                                 stderr=subprocess.STDOUT, cwd=d, start_new_session=True)
             procs.append(w)
             workers.append(w)
         with Client(address, timeout=60) as c:
@@ -116,7 +116,7 @@ def test_a_worker_killed_during_the_map_loses_nothing(cluster, serial, tmp_path,
     cells = Path(str(out) + ".cells")
     t0 = time.monotonic()
     driver = subprocess.Popen([DRILLWHIRL, "map", *GRID, "--scheduler", address, "--no-progress", "--out", str(out)],
-                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     try:
         wait_until(lambda: cells.is_dir() and len(list(cells.glob("*.npz"))) >= 3, "three stored cells",
                    timeout_s=240, proc=driver)
