@@ -30,6 +30,7 @@ def part_a() -> None:
     from drillwhirl.integrate.solver import SolverOptions, solve
     from drillwhirl.model import dynamics as dyn
     from drillwhirl.model.initial import initial_state
+    from drillwhirl.model.layout import split_state
     from drillwhirl.model.stability import auto_time_step
 
     ch = load_case("paper-two-disc").chain
@@ -38,12 +39,12 @@ def part_a() -> None:
     prob = dyn.make_problem(ch, frequency_hz=5 * f)
     dyn.set_drive(prob.args, 0.0, 0.0, 2 * math.pi * f, 0.0)
     u0 = initial_state(ch, f, "backward-whirl")
-    n = ch.n
     dt = auto_time_step(ch, f)
 
     def whirl(tt, U):
         k = tt > tt[-1] / 2
-        ang = np.unwrap(np.arctan2(U[k, n], U[k, 0]))
+        q = split_state(U[k])
+        ang = np.unwrap(np.arctan2(q.y[:, 0], q.x[:, 0]))
         return (ang[-1] - ang[0]) / (2 * math.pi * (tt[k][-1] - tt[k][0]))
 
     rows = []
@@ -76,7 +77,7 @@ def part_a() -> None:
 def _jobs(tmp: str, dt_factor: float, steps_every: int = 1):
     from drillwhirl.case import load_case
     from drillwhirl.model.stability import auto_time_step
-    from drillwhirl.sweep.parallel import SweepJob
+    from drillwhirl.study import SweepJob
 
     ch = load_case("paper-two-disc").chain
     jobs = []
@@ -91,7 +92,7 @@ def _jobs(tmp: str, dt_factor: float, steps_every: int = 1):
 
 
 def summarise(path: str) -> dict:
-    from drillwhirl.sweep.io import open_dataset
+    from drillwhirl.netcdf import open_dataset
 
     ds = open_dataset(path)
     up = ds.direction.values == "up"
@@ -110,7 +111,8 @@ def summarise(path: str) -> dict:
 
 
 def part_b(convergence: bool, outdir: str | None) -> None:
-    from drillwhirl.sweep.parallel import run_jobs, run_sweep_job
+    from drillwhirl.study import run_sweep_job
+    from drillwhirl.sweep.parallel import run_jobs
 
     tmp = outdir or tempfile.mkdtemp(prefix="dw-bench-")
     factors = (1.0, 0.5) if convergence else (1.0,)

@@ -11,7 +11,7 @@ from ..model.chain import DiscChain
 from ..model.modes import lateral_modes
 from ..theory.wall import wall_band_hz, wall_speed_hz
 from ..regime.classify import BACKWARD, add_regimes, regime_attrs, worst_regime
-from ..sweep.runner import STEP_VARS as SV
+from ..sweep.reductions import STEP_VARS as SV
 from .cells import STATUS_OK, CellTask
 from .spec import STRING_VARS, MapSpec
 

@@ -1,7 +1,10 @@
 """Initial states of the disc chain.
 
-* ``quiescent``: every disc at rest at ``offset`` [m] from the borehole axis (along x,
-  0 by default), torsion θ = 0 and spinning with the drive (θ̇ = 0).
+* ``quiescent``: every disc at rest at its static equilibrium
+  (:func:`~drillwhirl.model.equilibrium.static_equilibrium`: the centre in a vertical
+  hole, lying on the low side where the lateral forces press it there), moved by
+  ``offset`` [m] (along the angle, 0 by default), torsion θ = 0 and spinning with the
+  drive (θ̇ = 0).
 * ``backward-whirl``: every disc on the wall (ρ = δ), rolling backwards without slip:
   orbit speed −(R/δ)·Ω·δ along the tangent, so V_rel = 0 at the start.
 """
@@ -13,7 +16,8 @@ import numpy as np
 
 from ..errors import InputError
 from .chain import DiscChain
-from .dynamics import state_size
+from .equilibrium import static_equilibrium
+from .layout import split_state, state_size
 
 KINDS = ("quiescent", "backward-whirl")
 
@@ -33,22 +37,27 @@ def initial_state(chain: DiscChain, speed_hz: float, kind: str = "quiescent", of
     """
     n = chain.n
     u = np.zeros(state_size(n))
+    p = split_state(u)
     c, s = math.cos(angle), math.sin(angle)
     if kind == "quiescent":
         d = np.asarray(chain.clearance, dtype=float)
         if not (0.0 <= offset) or (chain.contact.enabled and np.any(offset >= d)):
             raise InputError("initial.offset", offset, f"0 <= offset < clearance ({d.min():g} m)")
-        u[0:n] = offset * c
-        u[n:2 * n] = offset * s
+        p.x[:] = offset * c
+        p.y[:] = offset * s
+        if chain.has_lateral_force:
+            eq = static_equilibrium(chain)
+            p.x[:] += eq.x
+            p.y[:] += eq.y
     elif kind == "backward-whirl":
         d = np.asarray(chain.clearance, dtype=float)
         R = np.asarray(chain.radius, dtype=float)
         om = 2 * math.pi * speed_hz
-        u[0:n] = d * c
-        u[n:2 * n] = d * s
+        p.x[:] = d * c
+        p.y[:] = d * s
         vt = -R * om                 # tangential speed for zero slip: ρ α̇ = −R Ω
-        u[3 * n:4 * n] = -vt * s
-        u[4 * n:5 * n] = vt * c
+        p.vx[:] = -vt * s
+        p.vy[:] = vt * c
     else:
         raise InputError("initial", kind, f"one of {', '.join(KINDS)}")
     return u

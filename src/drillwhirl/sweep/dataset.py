@@ -36,7 +36,8 @@ def chain_parameters(chain: DiscChain) -> dict:
     """The chain as a JSON-able dict (SI units)."""
     d = {}
     for k in ("mass", "eccentric_mass", "eccentricity", "phase", "polar_inertia", "lateral_damping",
-              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness"):
+              "torsional_damping", "radius", "clearance", "lateral_stiffness", "torsional_stiffness", "force_x",
+              "force_y"):
         d[k] = np.asarray(getattr(chain, k), dtype=float).tolist()
     d["contact"] = asdict(chain.contact)
     d["names"] = chain.disc_names()
@@ -45,7 +46,7 @@ def chain_parameters(chain: DiscChain) -> dict:
 
 def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str = "",
                   case_attrs: dict | None = None) -> xr.Dataset:
-    """Assemble the Dataset from a :class:`~drillwhirl.sweep.runner.SweepState`."""
+    """Assemble the Dataset from a :class:`~drillwhirl.sweep.checkpoint.SweepState`."""
     n = chain.n
     ns = state.next_step
     f1, f2 = grids
