@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from ..model.layout import split_state
-from ..spectrum.averaged import SpectrumOptions, averaged_spectra, peak_frequency
+from ..spectrum.averaged import SpectrumOptions, averaged_spectra, peak, peak_frequency
 
 __all__ = ["SERIES", "STEP_VARS", "count_onsets", "reduce_step", "saved_series"]
 
@@ -18,7 +18,7 @@ STEP_VARS = {
     "contact_fraction": ("1", "fraction of analysed samples with the wall pushing (F_n > 0)"),
     "peak_hz": ("Hz", "frequency of the full-spectrum peak of z = x + i y (negative: backward whirl)"),
     "peak_onesided_hz": ("Hz", "frequency of the one-sided spectrum peak of x"),
-    "peak_amplitude_m": ("m", "amplitude of the full-spectrum peak"),
+    "peak_amplitude_m": ("m", "amplitude of the full-spectrum peak (refined between bins like its frequency)"),
     "whirl_hz": ("Hz", "mean orbital angular speed of the disc centre / 2π (negative: backward)"),
     "rho_mean_over_clearance": ("1", "mean radial position / clearance"),
     "rho_max_over_clearance": ("1", "largest radial position / clearance"),
@@ -58,9 +58,8 @@ def reduce_step(t: np.ndarray, U: np.ndarray, obs: dict, fs: float, spectrum: Sp
     xs, ys = parts.x[sl], parts.y[sl]
     f1, ax, f2, az = averaged_spectra(xs, ys, fs, spectrum)
     dmin = 2.0 * (f1[1] - f1[0])
-    pk = peak_frequency(f2, az, dmin)
+    pk, pa = peak(f2, az, dmin)              # frequency and height refined between the bins
     pk1 = peak_frequency(f1, ax, dmin)
-    jz = [int(np.argmin(np.abs(f2 - p))) if np.isfinite(p) else 0 for p in pk]
     rho = obs["rho"][sl]
     fn = obs["fn"][sl]
     incontact = fn > 0
@@ -76,7 +75,7 @@ def reduce_step(t: np.ndarray, U: np.ndarray, obs: dict, fs: float, spectrum: Sp
         "contact_fraction": incontact.mean(axis=0),
         "peak_hz": pk,
         "peak_onesided_hz": pk1,
-        "peak_amplitude_m": az[np.arange(n), jz],
+        "peak_amplitude_m": pa,
         "whirl_hz": whirl,
         "rho_mean_over_clearance": rho.mean(axis=0) / clearance,
         "rho_max_over_clearance": rho.max(axis=0) / clearance,

@@ -5,7 +5,14 @@ the generic integrators, carrying the state from step to step (and from the run-
 the run-down).  At a step change of the drive speed by ΔΩ the drive acceleration is an
 impulse ΔΩ δ(t); integrating the equations of motion across it leaves x, y, ẋ, ẏ and the
 *absolute* spin Ψ̇+θ̇ of every disc unchanged, so θ̇ jumps by −ΔΩ (the discs are
-connected to the drive by springs, not rigidly).  Ψ itself is continuous.
+connected to the drive by springs, not rigidly).  Ψ itself is continuous.  A step with
+``transition_s`` > 0 instead starts with a linear ramp of the drive from the previous
+speed over that time (a separate drive segment, no impulse); its samples continue the
+step's output grid.
+
+Before anything is integrated, the programme is checked (:func:`check_programme`: one
+dwell for every step) and its memory and result file estimated
+(:mod:`drillwhirl.sweep.budget`): a run that cannot fit is refused.
 
 After each step the runner reduces the samples of the analysed part (after the settling
 fraction) to per-step quantities and keeps a decimated copy of the time series; with a
@@ -22,7 +29,7 @@ from dataclasses import replace
 import numpy as np
 from tqdm import tqdm
 
-from ..errors import DivergenceError, InputError
+from ..errors import DivergenceError
 from ..integrate.solver import STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
@@ -31,13 +38,15 @@ from ..model.layout import split_state
 from ..model.observe import observe
 from ..model.stability import auto_time_step
 from ..spectrum.averaged import frequency_grids
-from .options import RunOptions
+from .budget import check_run, estimate_run
 from .checkpoint import SweepState, config_hash
+from .options import RunOptions
 from .dataset import build_dataset
 from .reductions import reduce_step, saved_series
-from .programme import SpeedStep
+from .programme import SpeedStep, check_programme
 
 TWO_PI = 2.0 * math.pi
+COUNTED_STATS = ("accepted_steps", "rejected_steps", "rhs_evaluations", "located_events")
 
 
 def _drive_at(t, t0, psi0, om0, alpha):
@@ -68,12 +77,12 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
         With ``.partial`` holding the Dataset of the steps finished before it.
     """
     options = options or RunOptions()
-    if not steps:
-        raise InputError("sweep", "[]", "at least one speed step")
+    check_programme(steps)
     n = chain.n
     if options.solver.method == "rk4" and options.solver.dt is None:   # 'auto': the model's safe step
         f_top = max(max(s.speed_hz, s.end_speed_hz) for s in steps)
         options = replace(options, solver=replace(options.solver, dt=auto_time_step(chain, f_top)))
+    check_run(estimate_run(chain, steps, options))
     f_scale = max(max(abs(s.speed_hz), abs(s.end_speed_hz)) for s in steps)
     f_scale *= max(1.0, float(np.max(np.asarray(chain.radius) / np.asarray(chain.clearance))))
     prob = dyn.make_problem(chain, frequency_hz=f_scale, max_radius_factor=options.max_radius_factor)
@@ -105,17 +114,14 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             om = TWO_PI * st.speed_hz
             alpha = TWO_PI * st.acceleration_hz_per_s
             u = state.u.copy()
-            if prev_end_omega is not None and om != prev_end_omega:
+            segments, impulse = _segments(st, prev_end_omega, fs)
+            if impulse:
                 split_state(u).theta_rate[:] -= om - prev_end_omega    # impulse: absolute spin continuous
-            dyn.set_drive(prob.args, state.t, state.psi, om, alpha)
             w0 = _time.perf_counter()
-            tr = solve(prob, state.t, u, st.dwell_s, fs, options.solver)
+            tr, psi_s, psid_s, psi_end = _integrate(prob, state.t, state.psi, u, segments, fs, options, chain, st)
             wall = _time.perf_counter() - w0
-            if tr.status != 0:
-                raise _divergence(tr, chain, st, state.t)
             t0 = state.t
             # ---- per-step reductions --------------------------------------------------
-            psi_s, psid_s = _drive_at(tr.t, t0, state.psi, om, alpha)
             obs = observe(tr.u, psi_s, psid_s, prob.args)
             row, ax, az = reduce_step(tr.t, tr.u, obs, fs, options.spectrum, clearance)
             for key, v in row.items():
@@ -124,7 +130,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             state.spec_z.append(az)
             for key, v in saved_series(tr.t, tr.u, obs, psid_s, decim, clearance, k).items():
                 state.ts[key].append(v)
-            for key in ("accepted_steps", "rejected_steps", "rhs_evaluations", "located_events"):
+            for key in COUNTED_STATS:
                 state.stats[key] += tr.stats[key]
             state.stats["wall_time_s"] += wall
             state.step_wall.append(wall)
@@ -133,8 +139,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
             state.friction_work.append(float(end.friction_work - begin.friction_work))
             state.other_work.append(float(end.other_work - begin.other_work))
             # ---- hand-over ------------------------------------------------------------
-            state.psi, _ = _drive_at(t0 + st.dwell_s, t0, state.psi, om, alpha)
-            state.psi = math.fmod(state.psi, TWO_PI * 1e6)
+            state.psi = math.fmod(psi_end, TWO_PI * 1e6)
             state.t = t0 + st.dwell_s
             state.u = uf.copy()
             state.next_step = k + 1
@@ -156,6 +161,46 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
         if bar is not None:
             bar.close()
     return build_dataset(chain, steps, options, state, f1_f2(state, options, steps), case_name, case_attrs)
+
+
+def _segments(st: SpeedStep, prev_omega: float | None, fs: float) -> tuple[list[tuple[float, float, float]], bool]:
+    """The drive segments (duration [s], start speed [rad/s], acceleration [rad/s²]) of a
+    step, and whether it starts with an impulsive speed change: with ``transition_s`` a
+    ramp from ``prev_omega`` (rounded to whole output intervals, at least one) comes first."""
+    om, alpha = TWO_PI * st.speed_hz, TWO_PI * st.acceleration_hz_per_s
+    if prev_omega is None or prev_omega == om:
+        return [(st.dwell_s, om, alpha)], False
+    if st.transition_s <= 0:
+        return [(st.dwell_s, om, alpha)], True
+    tau = max(1, round(st.transition_s * fs)) / fs
+    return [(tau, prev_omega, (om - prev_omega) / tau), (st.dwell_s - tau, om, alpha)], False
+
+
+def _integrate(prob, t0: float, psi0: float, u: np.ndarray, segments, fs: float, options: RunOptions,
+               chain: DiscChain, st: SpeedStep):
+    """Integrate the drive segments one after the other; returns the joined trajectory (as
+    one :class:`~drillwhirl.integrate.solver.Trajectory`), the drive angle and rate at its
+    samples and the drive angle at the end."""
+    ts, us, psis, psids = [], [], [], []
+    stats: dict = {}
+    t, psi, tr = t0, psi0, None
+    for duration, om, alpha in segments:
+        dyn.set_drive(prob.args, t, psi, om, alpha)
+        tr = solve(prob, t, u, duration, fs, options.solver)
+        if tr.status != 0:
+            raise _divergence(tr, chain, st, t)
+        p, w = _drive_at(tr.t, t, psi, om, alpha)
+        ts.append(tr.t)
+        us.append(tr.u)
+        psis.append(p)
+        psids.append(w)
+        for key, v in tr.stats.items():
+            stats[key] = stats.get(key, 0) + v if key in COUNTED_STATS else v
+        psi, _ = _drive_at(t + duration, t, psi, om, alpha)
+        t, u = t + duration, tr.final
+    if len(segments) > 1:
+        tr = replace(tr, t=np.concatenate(ts), u=np.concatenate(us), stats=stats, n_done=sum(x.size for x in ts))
+    return tr, np.concatenate(psis), np.concatenate(psids), psi
 
 
 def f1_f2(state: SweepState, options: RunOptions, steps) -> tuple[np.ndarray, np.ndarray]:
