@@ -67,7 +67,8 @@ def beam_claims(bds: xr.Dataset) -> list[Claim]:
                      "almost zero, with the lower part of the string in compression",
                      f"H_min = {hmin / 1e6:.4f} MN: ω₁² = {w2[i0]:.3g} rad²/s² there, weight on bit "
                      f"{wob / 1e6:.4f} MN, neutral point {fmt(npt)} m deep (string {fmt(length)} m)",
-                     (Criterion("distance of the zero of ω₁²(H) from H_min, relative", offset, Allowed.at_most(1e-6),
+                     (Criterion("distance of the zero of ω₁²(H) from H_min, relative", offset,
+                                Allowed.at_most(1e-6),
                                 "ω₁² extrapolated linearly to zero from H_min with the slope to the next grid "
                                 "hook load; H_min is an eigenvalue of the pencil, exact to rounding"),
                       Criterion("weight on bit at H_min", wob, Allowed.at_least(0.0, open_=True),

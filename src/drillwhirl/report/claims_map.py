@@ -56,9 +56,10 @@ def _onset_criterion(rows: list[dict], step: float) -> Criterion:
     bad = sum(not r["inside"] for r in rows)
     return Criterion(f"parameter values (of {len(rows)}) whose lowest backward-whirl speed from rest is outside its "
                      "jump window", bad, Allowed.one_of(0),
-                     "window per value from the linear unbalance response of its chain: from 2X = δ (below the resonance a "
-                     "start from rest at most doubles the orbit) to the first grid speed in the band where X ≥ δ plus one "
-                     f"grid step ({fmt(step)} Hz); no onset is required where the grid steps over that band")
+                     "window per value from the linear unbalance response of its chain: from 2X = δ (below the "
+                     "resonance a start from rest at most doubles the orbit) to the first grid speed in the band where "
+                     f"X ≥ δ plus one grid step ({fmt(step)} Hz); no onset is required where the grid steps over that "
+                     "band")
 
 
 def map_claims(string_map: xr.Dataset, rest: xr.Dataset, backward: xr.Dataset) -> list[Claim]:
@@ -67,11 +68,12 @@ def map_claims(string_map: xr.Dataset, rest: xr.Dataset, backward: xr.Dataset) -
     step2 = grid_step(rest["speed"].values)
     rows = onset_check(rest)
     lo = np.array([r["lowest_backward_hz"] for r in rows])
+    f1_rest = rest["lateral_mode_hz"].values[:, 0]
     out.append(Claim("map_onset", "§2.2, §4", "from rest, backward whirl begins near the first lateral natural "
                      "frequency",
                      f"lowest backward-whirl speed per unbalance scale (window): "
-                     f"{_window_text(rows, 1.0, '×', 1)}; f1 = {fmt(float(np.nanmin(rest['lateral_mode_hz'].values[:, 0])))}"
-                     f"–{fmt(float(np.nanmax(rest['lateral_mode_hz'].values[:, 0])))} Hz",
+                     f"{_window_text(rows, 1.0, '×', 1)}; f1 = {fmt(float(np.nanmin(f1_rest)))}"
+                     f"–{fmt(float(np.nanmax(f1_rest)))} Hz",
                      (_onset_criterion(rows, step2),),
                      {"lowest_hz": lo.tolist(), "inside": [r["inside"] for r in rows]}))
     p = str(rest.attrs["parameter"])
@@ -125,8 +127,8 @@ def _window_claim(smap: xr.Dataset) -> Claim:
                  f"{_window_text(rows, 1e6, ' MN', every)}",
                  (_onset_criterion(rows, step),
                   Criterion("unsafe cells below the speed where twice the linear orbit reaches the wall", unsafe_below,
-                            Allowed.one_of(0), "below 2X = δ no start from rest reaches the wall: the safe window under "
-                            "f1(H)"),
+                            Allowed.one_of(0), "below 2X = δ no start from rest reaches the wall: the safe window "
+                            "under f1(H)"),
                   Criterion("rise of the lowest backward-whirl speed from the smallest to the largest hook load", move,
                             Allowed.at_least(step * (1 - 1e-6)), f"the band moves with f1(H) by at least one grid step "
                             f"({fmt(step)} Hz); f1 goes from {fmt(float(f1[0]))} to {fmt(float(f1[-1]))} Hz", "Hz")),

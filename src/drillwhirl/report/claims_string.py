@@ -83,8 +83,8 @@ def _mode_claim(ds: xr.Dataset, bds: xr.Dataset | None) -> list[Claim]:
     reg = [names[codes.index(int(c))] if int(c) in codes else str(int(c)) for c in ds["regime"].values[last]]
     criteria = (
         Criterion("first stabiliser to touch (1 = top)", first + 1, Allowed.one_of(*biggest),
-                  f"largest |φ_{mode}|/δ of the run's chain (shape {np.round(shape, 3).tolist()}): before any contact "
-                  "the orbit is the tuned mode's forced response"),
+                  f"largest |φ_{mode}|/δ of the run's chain (shape {np.round(shape, 3).tolist()}): before any "
+                  "contact the orbit is the tuned mode's forced response"),
         Criterion("stabilisers in the first contact group", len(groups[0]), Allowed.at_most(n - 1),
                   f"'not at the same instant': touching within {fmt(tol)} s of the first (half a forward-whirl "
                   f"period at {fmt(f[first])} Hz plus one saved interval {fmt(dt)} s) counts as together"),

@@ -125,7 +125,8 @@ def mode_claims(s: dict | None, mode: int, label: str) -> list[Claim]:
     tol = simultaneity_s(s["first_contact_speed_hz"], s["saved_interval_s"])
     text = f"first wall contact at t = {', '.join(fmt(x, 7) for x in s['onset_time_s'])} s"
     if mode == 1:
-        crit.append(Criterion("spread of the discs' first-contact times", s["onset_time_spread_s"], Allowed.at_most(tol),
+        crit.append(Criterion("spread of the discs' first-contact times", s["onset_time_spread_s"],
+                              Allowed.at_most(tol),
                               f"'the same instant': within half a forward-whirl period at the contact speed "
                               f"{fmt(s['first_contact_speed_hz'])} Hz plus one saved interval "
                               f"{fmt(s['saved_interval_s'])} s (onset times from the saved series)", "s"))
