@@ -78,6 +78,13 @@ def _mode_claim(ds: xr.Dataset, bds: xr.Dataset | None) -> list[Claim]:
     never = [f"{depth[i]:.0f} m" for i in range(n) if not touched[i]]
     amp_order = ", ".join(f"{depth[i]:.0f} m ({abs(shape[i]):.3g})" for i in np.argsort(-amp, kind="stable"))
     last = ds.sizes["step"] - 1
+    k_first = int(ds["contact_onset_step"].values[first]) if "contact_onset_step" in ds else -1
+    approach = ""
+    if k_first > 0 and "rho_max_over_clearance" in ds:
+        r = ds["rho_max_over_clearance"].values[k_first - 1]
+        j = int(np.argmax(r))
+        approach = (f"; closest approach in the step before ({fmt(float(ds['speed_hz'].values[k_first - 1]))} Hz): "
+                    f"{depth[j]:.0f} m at ρ/δ = {r[j]:.5f}")
     names = str(ds["regime"].attrs.get("flag_meanings", "")).split()
     codes = [int(v) for v in np.atleast_1d(ds["regime"].attrs.get("flag_values", []))]
     reg = [names[codes.index(int(c))] if int(c) in codes else str(int(c)) for c in ds["regime"].values[last]]
@@ -92,7 +99,7 @@ def _mode_claim(ds: xr.Dataset, bds: xr.Dataset | None) -> list[Claim]:
     out = [Claim(key, "§3.1, Fig. 11",
                  f"mode {mode}: contact is not initiated at the same instant at all stabilisers; the one that touches "
                  "first follows the excited mode shape (largest deflection)",
-                 f"contact groups in order: {seq}" + (f"; never: {', '.join(never)}" if never else "")
+                 f"contact groups in order: {seq}" + (f"; never: {', '.join(never)}" if never else "") + approach
                  + f"; amplitude order |φ_{mode}|: {amp_order}; {disc} pair(s) touch against the amplitude order "
                  f"(reported, not judged); regime at {fmt(float(ds['speed_hz'].values[last]))} Hz: {', '.join(reg)}",
                  criteria,
