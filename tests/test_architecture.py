@@ -61,3 +61,22 @@ def test_architecture_doc_is_generated_from_the_contract():
     spec.loader.exec_module(gen)
     assert (ROOT / "docs" / "architecture.md").read_text() == gen.render(), \
         "docs/architecture.md is stale: run python docs/gen_architecture.py"
+
+
+def test_the_public_face_is_doctested():
+    """The example in drillwhirl/__init__.py runs and gives what it shows."""
+    import doctest
+
+    res = doctest.testmod(drillwhirl, verbose=False)
+    assert res.attempted >= 8 and res.failed == 0, res
+
+
+def test_public_api_is_exported_and_resolves():
+    for name in drillwhirl.__all__:
+        assert getattr(drillwhirl, name) is not None, name
+    for pkg in ("case", "model", "sweep", "map", "beam", "reduce", "study", "theory", "integrate", "contact",
+                "spectrum", "regime", "bha", "statics", "critical"):
+        mod = __import__(f"drillwhirl.{pkg}", fromlist=["__all__"])
+        assert mod.__doc__ and getattr(mod, "__all__", None), pkg
+        for name in mod.__all__:
+            assert hasattr(mod, name), (pkg, name)
