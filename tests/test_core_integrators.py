@@ -40,6 +40,7 @@ STEPS = {
     "dopri5": (2e-3, 1e-3, 5e-4, 2.5e-4),
     "rosw3": (1e-3, 5e-4, 2.5e-4, 1.25e-4),
     "rodas5": (2e-3, 1e-3, 5e-4, 2.5e-4),
+    "rk4r": (2e-3, 1e-3, 5e-4, 2.5e-4),      # within its event memory: rk4's steps (tests/test_rk4r.py: long ones)
 }
 
 
@@ -50,8 +51,8 @@ def disc_error(U, V):
 
 
 def fixed(method, h):
-    if method == "rk4":
-        return SolverOptions("rk4", dt=h)
+    if method in ("rk4", "rk4r"):
+        return SolverOptions(method, dt=h)
     return SolverOptions(method, rtol=0.9, atol=1e9, dt=h, h_max=h)
 
 

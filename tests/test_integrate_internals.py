@@ -23,7 +23,7 @@ from drillwhirl.integrate import kernels, solver as solve_mod, specialise, steps
 from drillwhirl.integrate.solver import Problem, SolverOptions, solve
 from drillwhirl.integrate.tableaus import METHOD_ORDER, TABLEAUS, ExplicitTableau, RosenbrockTableau
 
-DECLARED = {"rk4": (4, None), "dopri5": (5, 4), "rosw3": (3, 2), "rodas5": (5, 4)}
+DECLARED = {"rk4": (4, None), "dopri5": (5, 4), "rosw3": (3, 2), "rodas5": (5, 4), "rk4r": (4, None)}
 
 
 # ----------------------------------------------------------------------------- tableaus
@@ -43,11 +43,11 @@ def test_tableaus_are_named_and_carry_their_orders():
 
 
 def test_one_registry_of_methods():
-    assert solve_mod.METHODS == tuple(TABLEAUS) == ("rk4", "dopri5", "rosw3", "rodas5")
+    assert solve_mod.METHODS == tuple(TABLEAUS) == ("rk4", "dopri5", "rosw3", "rodas5", "rk4r")
     assert solve_mod.METHOD_ORDER is tableaus.METHOD_ORDER
     assert tableaus.ROSENBROCK_TABLEAUS == {k: TABLEAUS[k] for k in ("rosw3", "rodas5")}
     for name, (order, _) in DECLARED.items():
-        kw = {"dt": 1e-3} if name == "rk4" else {}
+        kw = {"dt": 1e-3} if name in ("rk4", "rk4r") else {}
         assert SolverOptions(name, **kw).order == order
 
 

@@ -185,7 +185,7 @@ def test_wprep_factorises_the_dense_jacobian(paper_chain):
     hg = 1e-3
     dfdt = np.empty_like(u)
     assert dyn.wprep(T, u, f, hg, prob.args, prob.work, dfdt)
-    r = np.random.default_rng(1).normal(size=u.size) * prob.scale
+    r = np.random.default_rng(1).normal(size=u.size) * np.where(np.isfinite(prob.scale), prob.scale, 1.0)
     out = np.empty_like(u)
     dyn.wsolve(prob.work, r, out, prob.args)
     m = 6 * N

@@ -28,6 +28,10 @@ callables; they know nothing about drillstrings.  The contract of the callables:
     in.  The model may accumulate diagnostics from it (e.g. contact onsets, time in
     contact, largest force); it must not change anything ``rhs`` reads.
     :func:`no_monitor` does nothing.
+``step_limit(t, u, args) -> float``
+    (``rk4r`` only) the largest step [s] the model allows from (t, u) in its frozen mode
+    (stability and accuracy of the current regime: free flight, impacts, sustained
+    contact); :func:`no_step_limit` returns 0 (the base step).
 ``guard(t, u, args)``
     returns -1 when the state is admissible, else the index (>= 0) of the offending
     component group (the caller decodes it, e.g. "disc 1 radius").
@@ -44,7 +48,8 @@ rhs evaluations, located events, last step size, time reached].
 Status codes: 0 ok, 1 non-finite state, 2 guard violated, 3 step budget exhausted,
 4 step size underflow.
 
-Layout: this module holds the two drivers (:func:`run_rk4`, :func:`run_adaptive`) and
+Layout: this module holds the two drivers (:func:`run_rk4` for ``rk4`` and ``rk4r``,
+:func:`run_adaptive`) and
 the step-size control; :mod:`.steps` the single steps and their dispatcher; :mod:`.events`
 the records of the switching functions, their location and the landing (one root
 iteration for both).
@@ -78,6 +83,8 @@ ERR_TINY = 1e-12          # an error norm below this takes the largest factor
 OUT_RTOL = 1e-12          # a step ending within this fraction of dt_out before an output time lands on it
 H_MIN_RTOL = 1e-14        # step size underflow below this times max(1, |t|)
 RK4_STAGE_RHS = 3         # new right-hand sides per RK4 step (f(t) is shared); +1 for f(t+h)
+REGIME_MAX_RATIO = 16     # rk4r: a step spans at most this many times m_min base steps (16 dt), so
+                          # every step is O(dt) and the method converges with RK4's order as dt -> 0
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -91,6 +98,12 @@ def no_freeze(t, u, g, args):
 def no_monitor(t_prev, t, u, g, args):
     """A ``monitor`` that accumulates nothing."""
     return None
+
+
+@njit(cache=True)
+def no_step_limit(t, u, args):
+    """A ``step_limit`` that allows only the base step."""
+    return 0.0
 
 
 @njit(cache=True)
@@ -146,15 +159,22 @@ def _admissible(guard, t, u, args):
 
 # ----------------------------------------------------------------------------- RK4
 @njit
-def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab, n_switch, t0, u, h, stride, n_out,
-            out_t, out_u, stats):
-    """Classical fixed-step RK4 (order 4) with located switching events.
+def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args, work, tab, n_switch, t0, u, h, stride,
+            n_out, m_min, out_t, out_u, stats):
+    """Classical RK4 (order 4) on a grid of base steps ``h``, with located switching events.
 
-    Takes ``n_out*stride`` steps of size ``h`` from ``t0``; stores every ``stride``-th
-    state.  ``u`` holds the initial state on entry and the final state on exit.  A step
-    with a crossing inside is split there (at most MAX_SPLITS times).  ``wprep``,
-    ``wsolve``, ``work`` and ``tab`` are not used by RK4; they give the drivers one
-    signature for the shared step and landing kernels.
+    Covers ``n_out*stride`` base steps from ``t0``; stores the state every ``stride``
+    base steps.  With ``m_min`` = 1 every step is one base step (``rk4``).  With
+    ``m_min`` > 1 (``rk4r``, regime-aware steps) each step spans m base steps,
+    m = max(m_min, ⌊step_limit(t, u)/h⌋) (the limit asked at the start of every output
+    interval; after a located event, m_min), at most REGIME_MAX_RATIO·m_min and never past
+    the next output time, so the step
+    follows the regime the model reports (long in free flight and sustained contact,
+    m_min base steps around impacts) and every step still ends on the base grid.  ``u`` holds
+    the initial state on entry and the final state on exit.  A step with a crossing inside
+    is split there (at most MAX_SPLITS times).  ``wprep``, ``wsolve``, ``work`` and
+    ``tab`` are not used by RK4; they give the drivers one signature for the shared step
+    and landing kernels.
     """
     n = u.size
     f0 = np.empty(n)
@@ -169,9 +189,19 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab,
     _begin(rhs, switch, freeze, args, t0, u, g0, f0)
     nrhs = 1
     t = t0
+    lim = 0.0
     for k in range(n_out):
-        for s in range(stride):
-            tg = t0 + (k * stride + s + 1) * h
+        s = 0
+        if m_min > 1:
+            lim = step_limit(t, u, args)      # asked once per output interval and after every event
+        while s < stride:
+            m = 1
+            if m_min > 1:
+                m = stride - s
+                m = min(m, REGIME_MAX_RATIO * m_min)
+                if lim < m * h:
+                    m = min(max(m_min, int(lim / h)), m)
+            tg = t0 + (k * stride + s + m) * h
             nsplit = 0
             while True:
                 hh = tg - t
@@ -183,9 +213,9 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab,
                                  ui, gi)
                 if kk >= 0 and _interior(th) and nsplit < MAX_SPLITS:
                     # land on the crossing with the RK4 step itself, then start the rest of the step
-                    hs, m = _land(RK4, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un,
-                                  f1, err, g1)
-                    nrhs += RK4_STAGE_RHS * m
+                    hs, mm = _land(RK4, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un,
+                                   f1, err, g1)
+                    nrhs += RK4_STAGE_RHS * mm
                     monitor(t, t + hs, un, g0, args)
                     t = t + hs
                     for i in range(n):
@@ -195,6 +225,8 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab,
                     nrhs += 1
                     nsplit += 1
                     stats[ST_EVENTS] += 1
+                    if m_min > 1:
+                        lim = 0.0               # the smallest steps up to the next output time
                     continue
                 if kk >= 0:
                     _force_sign(g0, g1, kk, g0[kk])
@@ -202,6 +234,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab,
                     freeze(tg, un, g0, args)
                     rhs(tg, un, args, f1)
                     nrhs += 1
+                    lim = 0.0
                 else:
                     _record(g0, g1)
                     monitor(t, tg, un, g0, args)
@@ -211,6 +244,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, args, work, tab,
                     f0[i] = f1[i]
                 break
             stats[ST_ACCEPTED] += 1
+            s += m
         bad = _admissible(guard, t, u, args)
         if bad != OK:
             stats[ST_RHS] += nrhs

@@ -36,6 +36,9 @@ class Problem:
     monitor : numba dispatcher, optional
         Called after every accepted step (diagnostics accumulated by the model); default
         :func:`~drillwhirl.integrate.kernels.no_monitor`.
+    step_limit : numba dispatcher, optional
+        The largest step the model allows in its current regime (``rk4r``); default
+        :func:`~drillwhirl.integrate.kernels.no_step_limit` (the base step).
     args : tuple
         Passed unchanged to every callable.
     n_switch : int
@@ -49,8 +52,8 @@ class Problem:
         Scratch space for ``wprep``/``wsolve``.
     module : str, optional
         Importable module that defines the callables under the names ``rhs``, ``switch``,
-        ``guard``, ``wprep``, ``wsolve`` (and optionally ``freeze``, ``monitor``): the
-        integrators are then specialised for it and cached on disk (:mod:`.specialise`); otherwise the generic kernels are compiled
+        ``guard``, ``wprep``, ``wsolve`` (and optionally ``freeze``, ``monitor``,
+        ``step_limit``): the integrators are then specialised for it and cached on disk (:mod:`.specialise`); otherwise the generic kernels are compiled
         for the callables in each process.
     """
 
@@ -66,6 +69,7 @@ class Problem:
     module: str | None = None
     freeze: Callable = kernels.no_freeze
     monitor: Callable = kernels.no_monitor
+    step_limit: Callable = kernels.no_step_limit
 
 
 @dataclass(frozen=True)
@@ -74,14 +78,16 @@ class SolverOptions(Validated):
 
     Attributes
     ----------
-    method : {'rk4', 'dopri5', 'rosw3', 'rodas5'}
-        ``rk4`` (default): classical fixed step, order 4.  ``dopri5``: adaptive
+    method : {'rk4', 'dopri5', 'rosw3', 'rodas5', 'rk4r'}
+        ``rk4`` (default): classical fixed step, order 4.  ``rk4r``: RK4 with
+        regime-aware steps, multiples of ``dt`` that the model allows in its current regime
+        (free flight, impacts, sustained contact), landing on the output times.  ``dopri5``: adaptive
         Dormand-Prince 5(4).  ``rosw3``: Rosenbrock-W ROS34PW2, order 3(2).  ``rodas5``:
         adaptive Rosenbrock Rodas5P, order 5(4), L-stable, stiffly accurate (the wall and
         friction stiffness are treated implicitly, so the step follows accuracy, not the
         explicit stability limit).
     dt : float, optional
-        Step of ``rk4`` (s); initial step of the adaptive methods.  None (``"auto"`` in
+        Step of ``rk4`` and base step of ``rk4r`` (s); initial step of the adaptive methods.  None (``"auto"`` in
         case files): the automatic step of the model (for ``rk4``) or 1e-3 s.
     rtol : float
         Relative tolerance of the adaptive methods.
@@ -137,18 +143,36 @@ STATUS_TEXT = {
 }
 
 
+FIXED_STEP = ("rk4", "rk4r")
+"""The methods on a grid of base steps (driver :func:`.kernels.run_rk4`)."""
+
+RK4R_SUBDIVISION = 4
+"""``rk4r`` lays its grid at dt/4 and takes steps of at least 4 grid steps (= rk4's step
+dt) and at most one output interval: the model's ``step_limit`` lengthens them in
+quarters of dt."""
+
+
+def _grid(options, dt_out: float) -> tuple[int, int]:
+    """(grid steps per output interval, smallest step in grid steps) of a fixed-step method."""
+    if options.dt is None:
+        raise InputError("run.dt", None, f"{options.method} needs a fixed time step dt > 0 s")
+    stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+    if options.method == "rk4r":
+        return stride * RK4R_SUBDIVISION, RK4R_SUBDIVISION
+    return stride, 1
+
+
 def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
     """The generic kernels, compiled for the problem's callables (not cached)."""
-    if options.method == "rk4":
-        if options.dt is None:
-            raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
-        stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+    if options.method in FIXED_STEP:
+        stride, m_min = _grid(options, dt_out)
         wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
         wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
         work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
         return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
-                               problem.monitor, problem.args, work, _PLACEHOLDER, problem.n_switch,
-                               float(t0), u, dt_out / stride, stride, n_out, out_t, out_u, st)
+                               problem.monitor, problem.step_limit, problem.args, work, _PLACEHOLDER,
+                               problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
+                               m_min, out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
     method, tab = _adaptive(options.method)
@@ -199,13 +223,11 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
         from .specialise import specialise
 
         S = specialise(problem.module)
-        if options.method == "rk4":
-            if options.dt is None:
-                raise InputError("run.dt", None, "rk4 needs a fixed time step dt > 0 s")
-            stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
+        if options.method in FIXED_STEP:
+            stride, m_min = _grid(options, dt_out)
             work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
             status, done = S.run_rk4(problem.args, work, _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride,
-                                     stride, n_out, out_t, out_u, st)
+                                     stride, n_out, m_min, out_t, out_u, st)
         else:
             hmax = options.h_max if options.h_max is not None else dt_out
             h0 = options.dt if options.dt is not None else min(hmax, 1e-3)

@@ -33,8 +33,9 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "wprep", "wsolve")
-OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "wprep": "no_wprep", "wsolve": "no_wsolve"}
+CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "wprep", "wsolve")
+OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_step_limit", "wprep": "no_wprep",
+            "wsolve": "no_wsolve"}
 """Callables a model module may leave out: the kernels' do-nothing defaults are bound instead."""
 
 

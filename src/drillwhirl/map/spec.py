@@ -17,6 +17,7 @@ from ..case.case import Case
 from ..errors import InputError
 from ..model.chain import DiscChain
 from ..model.initial import KINDS as INITIAL_KINDS
+from ..integrate.solver import FIXED_STEP
 from ..model.stability import auto_time_step, check_time_step
 from ..regime.classify import RegimeThresholds
 from ..schema import get_option
@@ -179,7 +180,7 @@ def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict, d
                                 initial_offset_m=spec.initial_offset_fraction * float(np.min(ch.clearance)))
             dt = opts.solver.dt if opts.solver.dt is not None else auto_time_step(ch, float(sp))
             opts = replace(opts, solver=replace(opts.solver, dt=dt))
-            if opts.solver.method == "rk4":
+            if opts.solver.method in FIXED_STEP:
                 check_time_step(ch, dt, float(sp))
             tasks.append(make_task(i, j, float(sp), float(v), ch, opts, dwell))
     return tasks, chains, attrs, variables

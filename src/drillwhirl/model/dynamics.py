@@ -47,15 +47,24 @@ from numba import njit
 from ..contact.laws import contact_switch, friction_force, normal_force, pushing_normal_force
 from .chain import DiscChain
 from .jacobian import make_work, wprep, wsolve
+from .stability import free_step
 from .layout import (DIAG_CONTACT_TIME, DIAG_MAX_FN, DIAG_MAX_RHO, DIAG_ONSETS, pack, set_drive, split_state,
                      state_offsets, state_size)
 
-__all__ = ["rhs", "switch", "guard", "freeze", "monitor", "wprep", "wsolve", "make_work", "pack", "set_drive",
+__all__ = ["rhs", "switch", "guard", "freeze", "monitor", "step_limit", "wprep", "wsolve", "make_work", "pack", "set_drive",
            "state_size", "state_scale", "make_problem"]
 
 
 def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
-    """Typical magnitude of each state component (for absolute tolerances)."""
+    """Typical magnitude of each state component (for absolute tolerances).
+
+    The work integrals W_f, W_o get an infinite scale: they are outside the error norm of
+    the adaptive methods.  They feed nothing back into the dynamics, and under ``rodas5``
+    (whose order conditions need the exact Jacobian) they are only 2nd order, because
+    their rows of the Jacobian are left zero: in the norm they made the step control
+    follow the bookkeeping instead of the motion (steps ~3 ms at rtol 1e-4 in rolling
+    contact).  So with ``rodas5`` the energy-balance residual E − E₀ − W_f − W_o is O(h²);
+    the fixed-step and W-methods integrate them to their full order."""
     n = chain.n
     d = np.maximum(np.asarray(chain.clearance, dtype=float), 1e-6)
     w = 2 * math.pi * max(frequency_hz, 1e-3)
@@ -67,8 +76,8 @@ def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
     p.vx[:] = d * w
     p.vy[:] = d * w
     p.theta_rate[:] = 1e-2 * w
-    p.friction_work[...] = 1.0
-    p.other_work[...] = 1.0
+    p.friction_work[...] = np.inf     # out of the error norm (see above)
+    p.other_work[...] = np.inf
     return s
 
 
@@ -183,10 +192,67 @@ def switch(t, u, args, g):
 def freeze(t, u, g, args):
     """Freeze the contact mode of every disc for the coming step: pushing iff g_i > 0
     (``g`` is the kernel's record of the switching functions, which after a located
-    crossing holds the post-crossing side)."""
+    crossing holds the post-crossing side).  Records t as the last event for
+    :func:`step_limit` (it is called at the start and after every located crossing)."""
     mode = args.contact_mode
     for i in range(mode.size):
         mode[i] = 1.0 if g[i] > 0.0 else 0.0
+    args.steps.last_event[0] = t
+
+
+WALL_SAFETY = 0.8        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
+WHIRL_STEPS = 40.0       # rk4r: steps per period of the fastest whirl (R/δ·spin in contact, spin in free flight)
+
+
+@njit(cache=True)
+def step_limit(t, u, args):
+    r"""The largest RK4 step [s] of the regime at (t, u) (``rk4r``, see the kernel contract).
+
+    * Within ``args.steps.memory`` of the last located crossing (impacts, bouncing, a
+      release, the start of an integration): 0, i.e. the kernel's smallest step, rk4's
+      accuracy step (1/6 of the wall period: impacts stay resolved as with ``rk4``).
+    * Otherwise the smallest over the discs of
+
+      - free flight: ``args.steps.free_step`` (the free modes) and 1/40 of the spin period;
+      - sustained contact (frozen to pushing): 0.8 × RK4's stability limit of the wall
+        mode, 2√2/ω_c, and of the friction damper at the present force,
+        2.785/λ_f with λ_f = μ_d F_n/V_0 (1/M̃ + R²/J_eff), and 1/40 of the rolling whirl
+        period δ/(R·spin).
+
+    In sustained contact the 49 Hz wall mode is not resolved (it is quasi-static there,
+    and RK4 at ω_c h ≈ 2.3 damps what rings of it); the onsets and releases are located as
+    with rk4 and followed by the small step.
+    """
+    rule = args.steps
+    if t - rule.last_event[0] < rule.memory[0]:
+        return 0.0
+    tab = args.table
+    drive = args.drive
+    mode = args.contact_mode
+    n = tab.lateral_mass.size
+    o = state_offsets(n)
+    lim = rule.free_step[0]
+    tau = t - drive.t0[0]
+    psid = drive.omega0[0] + drive.alpha[0] * tau
+    for i in range(n):
+        spin = abs(psid + u[o.theta_rate + i])
+        if spin > 0.0:
+            lim = min(lim, 2.0 * math.pi / (WHIRL_STEPS * spin))
+        if tab.contact_on[i] > 0.0 and mode[i] > 0.0:
+            x = u[o.x + i]
+            y = u[o.y + i]
+            rho = math.sqrt(x * x + y * y)
+            lim = min(lim, WALL_SAFETY * 2.0 * math.sqrt(2.0) / tab.wall_rate[i])
+            if rho > 0.0:
+                rhod = (x * u[o.vx + i] + y * u[o.vy + i]) / rho
+                fn = pushing_normal_force(rho - tab.clearance[i], rhod, tab.contact_stiffness[i],
+                                          tab.contact_damping[i])
+                lam = tab.friction_rate_per_n[i] * abs(fn)
+                if lam > 0.0:
+                    lim = min(lim, WALL_SAFETY * 2.785 / lam)
+            if spin > 0.0:
+                lim = min(lim, 2.0 * math.pi * tab.clearance[i] / (WHIRL_STEPS * spin * tab.radius[i]))
+    return lim
 
 
 @njit(cache=True)
@@ -254,9 +320,9 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     tolerances."""
     from ..integrate.solver import Problem
 
-    args = pack(chain, max_radius_factor)
+    args = pack(chain, max_radius_factor, free_step=free_step(chain))
     # module=__name__: the integrators are specialised for this module's callables and
     # cached on disk (see drillwhirl.integrate.specialise)
-    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, monitor=monitor, args=args,
-                   n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
-                   module=__name__)
+    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, monitor=monitor, step_limit=step_limit,
+                   args=args, n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve,
+                   work=make_work(chain.n), module=__name__)

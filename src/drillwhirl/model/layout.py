@@ -66,6 +66,8 @@ class DiscTable(NamedTuple):
     inv_slip_velocity: np.ndarray     # 1/V_0 [s/m]
     force_x: np.ndarray               # constant lateral force F_x (gravity toward the low side) [N]
     force_y: np.ndarray               # constant lateral force F_y [N]
+    wall_rate: np.ndarray             # ω_c = √((k_s + K_ii)/M̃), the wall mode [rad/s] (rk4r's step rule)
+    friction_rate_per_n: np.ndarray   # μ_d/V_0 (1/M̃ + R²/J_eff): friction damper rate per newton [1/(N s)]
 
 
 class Drive(NamedTuple):
@@ -75,6 +77,15 @@ class Drive(NamedTuple):
     psi0: np.ndarray      # Ψ(t₀) [rad]
     omega0: np.ndarray    # Ψ̇(t₀) [rad/s]
     alpha: np.ndarray     # Ψ̈ [rad/s²]
+
+
+class StepRule(NamedTuple):
+    """What :func:`drillwhirl.model.dynamics.step_limit` needs beside the table (each a
+    float64 array of length 1; ``last_event`` is rewritten by ``freeze``)."""
+
+    free_step: np.ndarray     # largest step in free flight from the free modes [s]
+    memory: np.ndarray        # after a located crossing, this long at the smallest step [s]
+    last_event: np.ndarray    # time of the last located crossing (or integration start) [s]
 
 
 class KernelArgs(NamedTuple):
@@ -87,6 +98,7 @@ class KernelArgs(NamedTuple):
     contact_mode: np.ndarray          # N: 1.0 while the wall pushes disc i (frozen per step)
     diagnostics: np.ndarray           # N×4: the DIAG_* columns, written by dynamics.monitor
     diagnostics_from: np.ndarray      # length 1: start of the analysed window [s]
+    steps: StepRule                   # the regime-aware step rule of rk4r
 
 
 class StateParts(NamedTuple):
@@ -162,11 +174,13 @@ def _column(values, n: int) -> np.ndarray:
     return a
 
 
-def pack(chain, max_radius_factor: float | None = None) -> KernelArgs:
+def pack(chain, max_radius_factor: float | None = None, free_step: float = 0.05, memory: float = 2.0) -> KernelArgs:
     """The :class:`KernelArgs` of ``chain`` (drive zero, every disc free of the wall).
 
     ``max_radius_factor``: a disc farther than this many clearances from the axis stops
-    a run as diverged (default 10 with contact, 1e4 without).
+    a run as diverged (default 10 with contact, 1e4 without).  ``free_step`` and
+    ``memory`` [s] set rk4r's step rule (:class:`StepRule`; see
+    :func:`drillwhirl.model.stability.regime_step_rule`).
     """
     n = chain.n
     c = chain.contact
@@ -197,13 +211,19 @@ def pack(chain, max_radius_factor: float | None = None) -> KernelArgs:
         inv_slip_velocity=1.0 / slip_velocity,
         force_x=_column(chain.force_x, n),
         force_y=_column(chain.force_y, n),
+        wall_rate=np.sqrt((_column(c.stiffness, n) + np.diag(np.asarray(chain.lateral_stiffness, float)))
+                          / lateral_mass),
+        friction_rate_per_n=_column(c.friction, n) / slip_velocity
+        * (1.0 / lateral_mass + _column(chain.radius, n) ** 2
+           / (torsional_inertia - unbalance ** 2 / lateral_mass)),
     )
     drive = Drive(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
     return KernelArgs(table=table,
                       lateral_stiffness=np.array(chain.lateral_stiffness, dtype=np.float64, order="C"),
                       torsional_stiffness=np.array(chain.torsional_stiffness, dtype=np.float64, order="C"),
                       drive=drive, contact_mode=np.zeros(n), diagnostics=np.zeros((n, len(DIAG_COLUMNS))),
-                      diagnostics_from=np.zeros(1))
+                      diagnostics_from=np.zeros(1),
+                      steps=StepRule(np.array([float(free_step)]), np.array([float(memory)]), np.zeros(1)))
 
 
 def set_drive(args: KernelArgs, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:

@@ -90,3 +90,21 @@ def check_time_step(chain: DiscChain, dt: float, max_speed_hz: float) -> Stabili
             f"(wall mode {rep.contact_rad_s / (2 * math.pi):.3g} Hz, friction rate {rep.friction_rate_per_s:.3g} 1/s); "
             f"use dt_s <= {rep.auto_dt_s:.3g} s (or 'auto'), or an implicit method (rodas5)")
     return rep
+
+
+FREE_SAFETY = 0.7     # fraction of RK4's stability limit of the free modes in rk4r's free flight
+FREE_STEPS = 20.0     # rk4r: steps per period of the fastest free mode at least
+
+
+def free_step(chain: DiscChain) -> float:
+    """rk4r's largest step in free flight [s]: 0.7 × RK4's stability limit of the free
+    (wall-less) lateral and torsional modes and at most 1/20 of the fastest one's period;
+    :func:`drillwhirl.model.dynamics.step_limit` adds 1/40 of the spin period."""
+    mt = chain.lateral_mass
+    jt = chain.torsional_inertia
+    K = np.asarray(chain.lateral_stiffness, float)
+    Kt = np.asarray(chain.torsional_stiffness, float)
+    lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(mt), eigvals_only=True).max())))
+    tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
+    w = max(lat, tor, 1e-12)
+    return float(min(FREE_SAFETY * RK4_IMAG / w, 2 * math.pi / (FREE_STEPS * w)))

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..case.case import Case
 from ..errors import DrillwhirlWarning, InputError, StabilityError
+from ..integrate.solver import FIXED_STEP
 from ..model.chain import DiscChain
 from ..model.modes import tune_to_mode
 from ..model.stability import auto_time_step, check_time_step, stability_report
@@ -81,7 +82,7 @@ def run_case_sweep(case: Case, *, excite_mode: int | None = None, spec: SweepSpe
     fkeep = fkeep if fkeep < 0.5 * fs else None
     opts = case_run_options(case.run, chain, fmax, fkeep, **over)
     dt = opts.solver.dt
-    if opts.solver.method == "rk4" and not allow_unstable:
+    if opts.solver.method in FIXED_STEP and not allow_unstable:
         try:
             check_time_step(chain, dt, fmax)
         except StabilityError as exc:
@@ -104,7 +105,7 @@ def run_case_sweep(case: Case, *, excite_mode: int | None = None, spec: SweepSpe
 
 def _warn_suspicious(chain, dt, opts, spec, fmax) -> None:
     """Warnings for legal but suspicious settings (see :class:`DrillwhirlWarning`)."""
-    if opts.solver.method == "rk4" and chain.contact.enabled:
+    if opts.solver.method in FIXED_STEP and chain.contact.enabled:
         rep = stability_report(chain, fmax)
         if rep.contact_rad_s > 0:
             per = 2 * math.pi / rep.contact_rad_s / dt

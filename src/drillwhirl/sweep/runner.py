@@ -23,7 +23,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ..errors import DivergenceError, InputError
-from ..integrate.solver import STATUS_TEXT, solve
+from ..integrate.solver import FIXED_STEP, STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
@@ -71,7 +71,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
     if not steps:
         raise InputError("sweep", "[]", "at least one speed step")
     n = chain.n
-    if options.solver.method == "rk4" and options.solver.dt is None:   # 'auto': the model's safe step
+    if options.solver.method in FIXED_STEP and options.solver.dt is None:   # 'auto': the model's safe step
         f_top = max(max(s.speed_hz, s.end_speed_hz) for s in steps)
         options = replace(options, solver=replace(options.solver, dt=auto_time_step(chain, f_top)))
     f_scale = max(max(abs(s.speed_hz), abs(s.end_speed_hz)) for s in steps)
