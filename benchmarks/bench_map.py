@@ -8,12 +8,17 @@
     best of each is reported (other processes on a shared machine only ever slow a run
     down); the scaling is the median over the rounds of cells/s(2 workers) / cells/s(1
     worker) measured in the same round.
+(c) The method ratio (issue 14): the cells of (a) with rk4 (today's default) and with
+    ``--method`` (default rk4r) on the same two local workers, interleaved ``--repeats``
+    times, best of each; the ratio of cells/s, and the regime of every cell and disc
+    compared.  Must: ratio ≥ 2 and every regime the same (exit status 1 otherwise).
 (b) The 20 x 20 rotary speed x hook load map of the five-stabiliser string (preset
     paper-drillstring, 0.005-0.1 Hz x 2.06-3.5 MN, default dwell 4000 s) on a new
     LocalCluster of two workers, timed end to end (reduction, cluster start, warm-up,
     400 cells, assembly), as ``drillwhirl map`` does it.
 
-    python benchmarks/bench_map.py [--skip-a] [--skip-b] [--repeats N] [--out DIR] [--json FILE]
+    python benchmarks/bench_map.py [--skip-a] [--skip-b] [--skip-c] [--method M] [--repeats N] [--out DIR]
+                                   [--json FILE]
 
 On a shared machine the load of other processes lowers both figures; the load average
 is printed with them.
@@ -79,6 +84,57 @@ def part_a(tmp: str, repeats: int = 3) -> dict:
     return out
 
 
+def _regimes(tasks, store) -> np.ndarray:
+    """Regime code of every cell (rows in task order) and disc, from the stored reductions."""
+    from drillwhirl.regime.classify import classify
+
+    codes = []
+    for t in tasks:
+        r = store.load(t.key)
+        codes.append(classify(r["contact_fraction"], r["whirl_hz"], r["slip_mean_m_per_s"], r["spin_mean_hz"],
+                              r["spin_min_hz"], t.speed_hz, np.asarray(t.chain.radius), np.asarray(t.chain.clearance),
+                              contact_onsets=r["contact_onsets"]))
+    return np.array(codes)
+
+
+def part_c(tmp: str, method: str, repeats: int = 3) -> dict:
+    from drillwhirl.case import load_case
+    from drillwhirl.cluster import open_client
+    from drillwhirl.map import CellStore, MapSpec, build_tasks, compute_cells
+    from drillwhirl.map.execute import warm_up
+
+    base = dict(case=load_case("paper-two-disc"), speeds_hz=tuple(np.linspace(0.1, 0.24, 8)), parameter="unbalance",
+                values=tuple(np.linspace(0.5, 2.5, 5)), dwell_s=1000.0)
+    tasks = {m: build_tasks(MapSpec(**base, run={"method": m}))[0] for m in ("rk4", method)}
+    rates = {m: [] for m in tasks}
+    cpu = {m: [] for m in tasks}
+    stores = {}
+    client, cluster = open_client(workers=2)
+    try:
+        for m in tasks:
+            warm_up(client, tasks[m][0])
+        for r in range(repeats):
+            for m in tasks:
+                store = CellStore(os.path.join(tmp, f"c-{m}-{r}"))
+                t0 = time.perf_counter()
+                info = compute_cells(tasks[m], store, client=client)
+                assert info["computed"] == len(tasks[m]) and info["workers"] == 2
+                rates[m].append(len(tasks[m]) / (time.perf_counter() - t0))
+                cpu[m].append(sum(store.load(t.key)["wall_s"] for t in tasks[m]))
+                stores[m] = store
+    finally:
+        client.close()
+        cluster.close()
+    ra, rb = _regimes(tasks["rk4"], stores["rk4"]), _regimes(tasks[method], stores[method])
+    paired = [b / a for a, b in zip(rates["rk4"], rates[method])]
+    return {"cells": len(tasks["rk4"]), "method": method, "rk4_cells_per_s": max(rates["rk4"]),
+            "method_cells_per_s": max(rates[method]), "ratio_best_of": max(rates[method]) / max(rates["rk4"]),
+            "ratio_per_round": [round(v, 3) for v in paired], "ratio_median": float(np.median(paired)),
+            "cell_seconds_ratio": float(min(cpu["rk4"]) / min(cpu[method])),
+            "regimes_equal": bool(np.array_equal(ra, rb)), "regimes_differ": int(np.sum(ra != rb)),
+            "regime_cells": int(ra.size), "load_average": _load()}
+
+
 def part_b(tmp: str, outdir: str | None) -> dict:
     from drillwhirl.case import load_case
     from drillwhirl.map import MapSpec, backward_speed_range, run_map
@@ -105,9 +161,12 @@ def main() -> None:
     ap.add_argument("--skip-b", action="store_true")
     ap.add_argument("--out", default=None, help="folder for the string map (bench_string_map.nc)")
     ap.add_argument("--json", default=None, help="write the figures as JSON here")
-    ap.add_argument("--repeats", type=int, default=3, help="repetitions of (a)")
+    ap.add_argument("--repeats", type=int, default=3, help="repetitions of (a) and (c)")
+    ap.add_argument("--skip-c", action="store_true")
+    ap.add_argument("--method", default="rk4r", help="(c): the method against rk4")
     a = ap.parse_args()
     res = {"cpu_count": os.cpu_count()}
+    good = True
     with tempfile.TemporaryDirectory(prefix="bench-map-") as tmp:
         if not a.skip_a:
             r = part_a(tmp, a.repeats)
@@ -116,6 +175,17 @@ def main() -> None:
                   f"1 worker {r['workers_1_cells_per_s']:.2f} cells/s, 2 workers {r['workers_2_cells_per_s']:.2f} cells/s "
                   f"(best of {r['repeats']}) -> scaling {r['scaling_2_over_1']:.2f}x (median of the per-round ratios "
                   f"{r['scaling_all']}; load {r['load_average']})", flush=True)
+        if not a.skip_c:
+            r = part_c(tmp, a.method, a.repeats)
+            res["c"] = r
+            ok = r["ratio_median"] >= 2.0 and r["regimes_equal"]
+            good &= ok
+            print(f"(c) {r['cells']} two-disc cells of 1000 s on 2 workers: rk4 {r['rk4_cells_per_s']:.2f} cells/s, "
+                  f"{r['method']} {r['method_cells_per_s']:.2f} cells/s (best of {a.repeats}) -> {r['ratio_median']:.2f}x "
+                  f"(median of the per-round ratios {r['ratio_per_round']}; summed cell wall times "
+                  f"{r['cell_seconds_ratio']:.2f}x); regimes {'identical' if r['regimes_equal'] else 'DIFFER'} in "
+                  f"{r['regime_cells'] - r['regimes_differ']}/{r['regime_cells']} cell-discs (load {r['load_average']})"
+                  f"{'' if ok else '  -> MUST FAILS (ratio >= 2, identical regimes)'}", flush=True)
         if not a.skip_b:
             r = part_b(tmp, a.out)
             res["b"] = r
@@ -126,7 +196,8 @@ def main() -> None:
     if a.json:
         with open(a.json, "w") as fh:
             json.dump(res, fh, indent=2)
+    return 0 if good else 1
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

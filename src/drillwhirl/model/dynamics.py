@@ -200,7 +200,7 @@ def freeze(t, u, g, args):
     args.steps.last_event[0] = t
 
 
-WALL_SAFETY = 0.8        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
+WALL_SAFETY = 0.7        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
 WHIRL_STEPS = 40.0       # rk4r: steps per period of the fastest whirl (R/δ·spin in contact, spin in free flight)
 
 
@@ -214,13 +214,13 @@ def step_limit(t, u, args):
     * Otherwise the smallest over the discs of
 
       - free flight: ``args.steps.free_step`` (the free modes) and 1/40 of the spin period;
-      - sustained contact (frozen to pushing): 0.8 × RK4's stability limit of the wall
+      - sustained contact (frozen to pushing): 0.7 × RK4's stability limit of the wall
         mode, 2√2/ω_c, and of the friction damper at the present force,
         2.785/λ_f with λ_f = μ_d F_n/V_0 (1/M̃ + R²/J_eff), and 1/40 of the rolling whirl
         period δ/(R·spin).
 
     In sustained contact the 49 Hz wall mode is not resolved (it is quasi-static there,
-    and RK4 at ω_c h ≈ 2.3 damps what rings of it); the onsets and releases are located as
+    and RK4 at ω_c h ≈ 1.8 damps what rings of it); the onsets and releases are located as
     with rk4 and followed by the small step.
     """
     rule = args.steps
