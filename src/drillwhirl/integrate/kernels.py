@@ -166,9 +166,9 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
     Covers ``n_out*stride`` base steps from ``t0``; stores the state every ``stride``
     base steps.  With ``m_min`` = 1 every step is one base step (``rk4``).  With
     ``m_min`` > 1 (``rk4r``, regime-aware steps) each step spans m base steps,
-    m = max(m_min, ⌊step_limit(t, u)/h⌋) (the limit asked at the start of every output
-    interval; after a located event, m_min), at most REGIME_MAX_RATIO·m_min and never past
-    the next output time, so the step
+    m ≤ max(m_min, ⌊step_limit(t, u)/h⌋) and ≤ REGIME_MAX_RATIO·m_min (the limit asked at
+    the start of every output interval, which is cut into the fewest such steps, equal to
+    within a grid step; after a located event, m_min up to the output time), so the step
     follows the regime the model reports (long in free flight and sustained contact,
     m_min base steps around impacts) and every step still ends on the base grid.  ``u`` holds
     the initial state on entry and the final state on exit.  A step with a crossing inside
@@ -189,18 +189,27 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
     _begin(rhs, switch, freeze, args, t0, u, g0, f0)
     nrhs = 1
     t = t0
-    lim = 0.0
+    nsub = stride          # rk4r: steps in this output interval (equal to within a grid step)
+    j = 0                  # rk4r: steps taken of them
     for k in range(n_out):
         s = 0
         if m_min > 1:
-            lim = step_limit(t, u, args)      # asked once per output interval and after every event
+            # the model's limit, asked once per output interval (and reset after every event):
+            # the fewest steps of at most that many grid steps, as equal as the grid allows
+            lim = step_limit(t, u, args)
+            mlim = min(REGIME_MAX_RATIO * m_min, stride)
+            if lim < mlim * h:
+                mlim = max(m_min, int(lim / h))
+            nsub = (stride + mlim - 1) // mlim
+            j = 0
         while s < stride:
             m = 1
             if m_min > 1:
-                m = stride - s
-                m = min(m, REGIME_MAX_RATIO * m_min)
-                if lim < m * h:
-                    m = min(max(m_min, int(lim / h)), m)
+                if nsub > 0:
+                    m = (stride * (j + 1)) // nsub - s
+                    j += 1
+                else:
+                    m = min(m_min, stride - s)      # after an event: rk4's step to the output time
             tg = t0 + (k * stride + s + m) * h
             nsplit = 0
             while True:
@@ -225,8 +234,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
                     nrhs += 1
                     nsplit += 1
                     stats[ST_EVENTS] += 1
-                    if m_min > 1:
-                        lim = 0.0               # the smallest steps up to the next output time
+                    nsub = 0                    # rk4r: the smallest steps up to the next output time
                     continue
                 if kk >= 0:
                     _force_sign(g0, g1, kk, g0[kk])
@@ -234,7 +242,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
                     freeze(tg, un, g0, args)
                     rhs(tg, un, args, f1)
                     nrhs += 1
-                    lim = 0.0
+                    nsub = 0
                 else:
                     _record(g0, g1)
                     monitor(t, tg, un, g0, args)

@@ -146,10 +146,10 @@ STATUS_TEXT = {
 FIXED_STEP = ("rk4", "rk4r")
 """The methods on a grid of base steps (driver :func:`.kernels.run_rk4`)."""
 
-RK4R_SUBDIVISION = 4
-"""``rk4r`` lays its grid at dt/4 and takes steps of at least 4 grid steps (= rk4's step
-dt) and at most one output interval: the model's ``step_limit`` lengthens them in
-quarters of dt."""
+RK4R_SUBDIVISION = 8
+"""``rk4r`` lays its grid at dt/8 and takes steps of at least 8 grid steps (= rk4's step
+dt), at most 16 dt and one output interval: the model's ``step_limit`` lengthens them in
+eighths of dt."""
 
 
 def _grid(options, dt_out: float) -> tuple[int, int]:

@@ -184,6 +184,10 @@ def _specialise(model_module: str):
         tmp = path.with_name(f".{path.name}.{os.getpid()}")
         tmp.write_text(text)
         os.replace(tmp, path)
+    if not any(base.rglob(f"{name}.run_*.nbi")):
+        # a cold cache (first run after an install or an update): say what the pause is
+        print(f"drillwhirl: compiling the integration kernels for {model_module} (first run after an install or "
+              f"update; cached in {base})", file=sys.stderr, flush=True)
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod
