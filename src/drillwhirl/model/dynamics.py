@@ -201,6 +201,7 @@ def freeze(t, u, g, args):
 
 
 WALL_SAFETY = 0.7        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
+NEAR_WALL = 0.9          # rk4r: a free disc beyond this fraction of its clearance takes rk4's step
 WHIRL_STEPS = 40.0       # rk4r: steps per period of the fastest whirl (R/δ·spin in contact, spin in free flight)
 
 
@@ -213,7 +214,9 @@ def step_limit(t, u, args):
       accuracy step (1/6 of the wall period: impacts stay resolved as with ``rk4``).
     * Otherwise the smallest over the discs of
 
-      - free flight: ``args.steps.free_step`` (the free modes) and 1/40 of the spin period;
+      - free flight: ``args.steps.free_step`` (the free modes) and 1/40 of the spin period,
+        but 0 (rk4's step) as soon as a free disc is beyond 0.9 of its clearance: the
+        approach to the wall decides whether a marginal orbit touches it at all;
       - sustained contact (frozen to pushing): 0.7 × RK4's stability limit of the wall
         mode, 2√2/ω_c, and of the friction damper at the present force,
         2.785/λ_f with λ_f = μ_d F_n/V_0 (1/M̃ + R²/J_eff), and 1/40 of the rolling whirl
@@ -238,6 +241,11 @@ def step_limit(t, u, args):
         spin = abs(psid + u[o.theta_rate + i])
         if spin > 0.0:
             lim = min(lim, 2.0 * math.pi / (WHIRL_STEPS * spin))
+        if tab.contact_on[i] > 0.0 and mode[i] <= 0.0:
+            x = u[o.x + i]
+            y = u[o.y + i]
+            if x * x + y * y > (NEAR_WALL * tab.clearance[i]) ** 2:
+                return 0.0          # free but near the wall: whether and how it touches decides the outcome
         if tab.contact_on[i] > 0.0 and mode[i] > 0.0:
             x = u[o.x + i]
             y = u[o.y + i]

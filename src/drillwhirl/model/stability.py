@@ -93,12 +93,12 @@ def check_time_step(chain: DiscChain, dt: float, max_speed_hz: float) -> Stabili
 
 
 FREE_SAFETY = 0.7     # fraction of RK4's stability limit of the free modes in rk4r's free flight
-FREE_STEPS = 10.0     # rk4r: steps per period of the fastest free mode at least
+FREE_STEPS = 20.0     # rk4r: steps per period of the fastest free mode at least
 
 
 def free_step(chain: DiscChain) -> float:
     """rk4r's largest step in free flight [s]: 0.7 × RK4's stability limit of the free
-    (wall-less) lateral and torsional modes and at most 1/10 of the fastest one's period;
+    (wall-less) lateral and torsional modes and at most 1/20 of the fastest one's period;
     :func:`drillwhirl.model.dynamics.step_limit` adds 1/40 of the spin period."""
     mt = chain.lateral_mass
     jt = chain.torsional_inertia
