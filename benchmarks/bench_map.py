@@ -125,12 +125,24 @@ def part_c(tmp: str, method: str, repeats: int = 3) -> dict:
     finally:
         client.close()
         cluster.close()
+    # the same cells serially in this process, CPU time (the machine is shared: wall ratios are noisy)
+    from drillwhirl.map.cells import run_cell
+
+    serial = {m: [] for m in tasks}
+    for r in range(2):
+        for m in tasks:
+            c0 = time.process_time()
+            for t in tasks[m]:
+                run_cell(t)
+            serial[m].append(time.process_time() - c0)
     ra, rb = _regimes(tasks["rk4"], stores["rk4"]), _regimes(tasks[method], stores[method])
     paired = [b / a for a, b in zip(rates["rk4"], rates[method])]
     return {"cells": len(tasks["rk4"]), "method": method, "rk4_cells_per_s": max(rates["rk4"]),
             "method_cells_per_s": max(rates[method]), "ratio_best_of": max(rates[method]) / max(rates["rk4"]),
             "ratio_per_round": [round(v, 3) for v in paired], "ratio_median": float(np.median(paired)),
             "cell_seconds_ratio": float(min(cpu["rk4"]) / min(cpu[method])),
+            "serial_cpu_s": {m: round(min(v), 2) for m, v in serial.items()},
+            "serial_cpu_ratio": float(min(serial["rk4"]) / min(serial[method])),
             "regimes_equal": bool(np.array_equal(ra, rb)), "regimes_differ": int(np.sum(ra != rb)),
             "regime_cells": int(ra.size), "load_average": _load()}
 
@@ -183,7 +195,8 @@ def main() -> None:
             print(f"(c) {r['cells']} two-disc cells of 1000 s on 2 workers: rk4 {r['rk4_cells_per_s']:.2f} cells/s, "
                   f"{r['method']} {r['method_cells_per_s']:.2f} cells/s (best of {a.repeats}) -> {r['ratio_median']:.2f}x "
                   f"(median of the per-round ratios {r['ratio_per_round']}; summed cell wall times "
-                  f"{r['cell_seconds_ratio']:.2f}x); regimes {'identical' if r['regimes_equal'] else 'DIFFER'} in "
+                  f"{r['cell_seconds_ratio']:.2f}x; serially in one process, CPU {r['serial_cpu_s']} -> "
+                  f"{r['serial_cpu_ratio']:.2f}x); regimes {'identical' if r['regimes_equal'] else 'DIFFER'} in "
                   f"{r['regime_cells'] - r['regimes_differ']}/{r['regime_cells']} cell-discs (load {r['load_average']})"
                   f"{'' if ok else '  -> MUST FAILS (ratio >= 2, identical regimes)'}", flush=True)
         if not a.skip_b:

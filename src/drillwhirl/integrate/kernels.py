@@ -166,9 +166,10 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
     Covers ``n_out*stride`` base steps from ``t0``; stores the state every ``stride``
     base steps.  With ``m_min`` = 1 every step is one base step (``rk4``).  With
     ``m_min`` > 1 (``rk4r``, regime-aware steps) each step spans m base steps,
-    m ≤ max(m_min, ⌊step_limit(t, u)/h⌋) and ≤ REGIME_MAX_RATIO·m_min (the limit asked at
-    the start of every output interval, which is cut into the fewest such steps, equal to
-    within a grid step; after a located event, m_min up to the output time), so the step
+    the output interval cut into the fewest steps whose mean is ≤ max(m_min·h,
+    step_limit(t, u)) and ≤ REGIME_MAX_RATIO·m_min·h, equal to within a grid step (the
+    limit asked at the start of every output interval; after a located event, m_min grid
+    steps up to the output time), so the step
     follows the regime the model reports (long in free flight and sustained contact,
     m_min base steps around impacts) and every step still ends on the base grid.  ``u`` holds
     the initial state on entry and the final state on exit.  A step with a crossing inside
@@ -197,10 +198,10 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args
             # the model's limit, asked once per output interval (and reset after every event):
             # the fewest steps of at most that many grid steps, as equal as the grid allows
             lim = step_limit(t, u, args)
-            mlim = min(REGIME_MAX_RATIO * m_min, stride)
+            mlim = float(min(REGIME_MAX_RATIO * m_min, stride))
             if lim < mlim * h:
-                mlim = max(m_min, int(lim / h))
-            nsub = (stride + mlim - 1) // mlim
+                mlim = max(float(m_min), lim / h)
+            nsub = int(np.ceil(stride / mlim))      # mean step ≤ the limit, each within a grid step of it
             j = 0
         while s < stride:
             m = 1

@@ -200,7 +200,8 @@ def freeze(t, u, g, args):
     args.steps.last_event[0] = t
 
 
-WALL_SAFETY = 0.7        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
+WALL_SAFETY = 0.8        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
+RADIUS_ERROR = 0.03      # rk4r: (ω_c h)⁴ F_n/(k_s δ) at most this (a rolling radius, hence whirl, error ~6e-4)
 NEAR_WALL = 0.9          # rk4r: a free disc beyond this fraction of its clearance takes rk4's step
 WHIRL_STEPS = 40.0       # rk4r: steps per period of the fastest whirl (R/δ·spin in contact, spin in free flight)
 
@@ -217,13 +218,15 @@ def step_limit(t, u, args):
       - free flight: ``args.steps.free_step`` (the free modes) and 1/40 of the spin period,
         but 0 (rk4's step) as soon as a free disc is beyond 0.9 of its clearance: the
         approach to the wall decides whether a marginal orbit touches it at all;
-      - sustained contact (frozen to pushing): 0.7 × RK4's stability limit of the wall
+      - sustained contact (frozen to pushing): 0.8 × RK4's stability limit of the wall
         mode, 2√2/ω_c, and of the friction damper at the present force,
-        2.785/λ_f with λ_f = μ_d F_n/V_0 (1/M̃ + R²/J_eff), and 1/40 of the rolling whirl
-        period δ/(R·spin).
+        2.785/λ_f with λ_f = μ_d F_n/V_0 (1/M̃ + R²/J_eff); the accuracy of the pressed
+        radius, (ω_c h)⁴ ≤ 0.03 k_s δ/F_n (RK4 at ω_c h misplaces it by
+        ≈ 0.02 (ω_c h)⁴ F_n/k_s, measured on rolling runs of both modes, so the whirl ratio
+        −R/ρ·spin stays within ~6e-4); and 1/40 of the rolling whirl period δ/(R·spin).
 
     In sustained contact the 49 Hz wall mode is not resolved (it is quasi-static there,
-    and RK4 at ω_c h ≈ 1.8 damps what rings of it); the onsets and releases are located as
+    and RK4 at ω_c h ≈ 2 damps what rings of it); the onsets and releases are located as
     with rk4 and followed by the small step.
     """
     rule = args.steps
@@ -258,6 +261,10 @@ def step_limit(t, u, args):
                 lam = tab.friction_rate_per_n[i] * abs(fn)
                 if lam > 0.0:
                     lim = min(lim, WALL_SAFETY * 2.785 / lam)
+                    # RK4 misplaces the pressed radius by ≈ 0.02 (ω_c h)⁴ F_n/k_s (measured): keep
+                    # 0.02 (ω_c h)⁴ F_n/(k_s δ), the whirl ratio's error, within 0.02·RADIUS_ERROR
+                    r4 = RADIUS_ERROR * tab.contact_stiffness[i] * tab.clearance[i] / abs(fn)
+                    lim = min(lim, math.sqrt(math.sqrt(r4)) / tab.wall_rate[i])
             if spin > 0.0:
                 lim = min(lim, 2.0 * math.pi * tab.clearance[i] / (WHIRL_STEPS * spin * tab.radius[i]))
     return lim
