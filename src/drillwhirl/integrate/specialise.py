@@ -33,8 +33,9 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "wprep", "wsolve")
-OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "wprep": "no_wprep", "wsolve": "no_wsolve"}
+CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "wprep", "wsolve")
+OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_step_limit", "wprep": "no_wprep",
+            "wsolve": "no_wsolve"}
 """Callables a model module may leave out: the kernels' do-nothing defaults are bound instead."""
 
 
@@ -183,6 +184,10 @@ def _specialise(model_module: str):
         tmp = path.with_name(f".{path.name}.{os.getpid()}")
         tmp.write_text(text)
         os.replace(tmp, path)
+    if not any(base.rglob(f"{name}.run_*.nbi")):
+        # a cold cache (first run after an install or an update): say what the pause is
+        print(f"drillwhirl: compiling the integration kernels for {model_module} (first run after an install or "
+              f"update; cached in {base})", file=sys.stderr, flush=True)
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod

@@ -19,6 +19,7 @@ from ..case.case import Case
 from ..errors import InputError
 from ..model.chain import DiscChain
 from ..model.initial import KINDS as INITIAL_KINDS
+from ..integrate.solver import FIXED_STEP
 from ..model.stability import auto_time_step, check_time_step
 from ..regime.classify import RegimeThresholds
 from ..schema import get_option
@@ -196,7 +197,7 @@ def build_tasks(spec: MapSpec, *, workers: int = 1, cells=None, log: Callable[[s
                           workers)
     check_map(budget, "--speeds", values_field, "--dwell", cells)
     chains, attrs, variables = map_chains(spec)
-    if run.solver.dt is None and run.solver.method == "rk4":
+    if run.solver.dt is None and run.solver.method in FIXED_STEP:
         budget = replace(budget, dt_s=min(auto_time_step(ch, float(speeds.max())) for ch in chains))
     if log is not None and budget.large:
         log(f"this map: {budget.describe()}")
@@ -212,7 +213,7 @@ def build_tasks(spec: MapSpec, *, workers: int = 1, cells=None, log: Callable[[s
                 opts = per_value[j]
                 dt = opts.solver.dt if opts.solver.dt is not None else auto_time_step(ch, float(sp))
                 opts = replace(opts, solver=replace(opts.solver, dt=dt))
-                if opts.solver.method == "rk4":
+                if opts.solver.method in FIXED_STEP:
                     check_time_step(ch, dt, float(sp))
                 tasks.append(make_task(i, j, float(sp), float(v), ch, opts, dwell))
             if bar is not None:

@@ -30,7 +30,7 @@ import numpy as np
 from tqdm import tqdm
 
 from ..errors import DivergenceError
-from ..integrate.solver import STATUS_TEXT, solve
+from ..integrate.solver import FIXED_STEP, STATUS_TEXT, solve
 from ..model import dynamics as dyn
 from ..model.chain import DiscChain
 from ..model.initial import initial_state
@@ -79,7 +79,7 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
     options = options or RunOptions()
     check_programme(steps)
     n = chain.n
-    if options.solver.method == "rk4" and options.solver.dt is None:   # 'auto': the model's safe step
+    if options.solver.method in FIXED_STEP and options.solver.dt is None:   # 'auto': the model's safe step
         f_top = max(max(s.speed_hz, s.end_speed_hz) for s in steps)
         options = replace(options, solver=replace(options.solver, dt=auto_time_step(chain, f_top)))
     check_run(estimate_run(chain, steps, options))
