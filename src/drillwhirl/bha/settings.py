@@ -2,13 +2,24 @@
 ``[operation]`` and ``[model]`` (every option declared once, here)."""
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from ..errors import InputError
-from ..schema import option
+from ..schema import Option, option
 from .fields import FieldUnits
 
-__all__ = ["BIT_CONDITIONS", "TOP_CONDITIONS", "STABILISER_CONVENTIONS", "Well", "Operation", "ModelSettings"]
+__all__ = ["BIT_CONDITIONS", "TOP_CONDITIONS", "STABILISER_CONVENTIONS", "INCLINATION", "HoleInclination", "Well",
+           "Operation", "ModelSettings"]
+
+#: ``[well] inclination``: declared once for BHA, disc-chain and drill-string cases (and the
+#: map parameter ``inclination``).
+INCLINATION = Option("float", "deg", "hole inclination from vertical (0 = vertical, 90 = horizontal); a plain "
+                     "number is in degrees", default=0.0, lo=0.0, hi=90.0, strings=True, key="inclination")
+
+
+def _declared(opt: Option):
+    """A dataclass field carrying the declaration ``opt``."""
+    return field(default=opt.default, metadata={"option": opt})
 
 #: Lateral condition at the bit: pinned (w = 0) or clamped (w = 0, θ = 0).
 BIT_CONDITIONS = ("pinned", "clamped")
@@ -26,8 +37,21 @@ class Well(FieldUnits):
 
     hole_diameter: float = option("float", "m", "hole diameter", lo=0, lo_open=True, strings=True)
     mud_density: float = option("float", "kg/m^3", "mud density (0 = air)", lo=0.0, hi=3000.0, strings=True)
-    inclination: float = option("float", "deg", "hole inclination from vertical (0 = vertical, 90 = horizontal); "
-                                "a plain number is in degrees", default=0.0, lo=0.0, hi=90.0, strings=True)
+    inclination: float = _declared(INCLINATION)
+
+
+@dataclass(frozen=True)
+class HoleInclination(FieldUnits):
+    """``[well]`` of a disc-chain or drill-string case: the inclination alone (degrees).
+
+    Each disc then carries the constant lateral force :math:`W_i \sin\alpha` toward the low
+    side (+x), :math:`W_i` its weight (``[discs] weight_n``, default :math:`(M_i + m_i) g`;
+    for a string case the steel weight of its tributary length).
+    """
+
+    TABLE = "well"
+
+    inclination: float = _declared(INCLINATION)
 
 
 @dataclass(frozen=True)

@@ -17,7 +17,17 @@ from ..errors import InputError
 from ..model.chain import DiscChain, chain_stiffness
 from ..schema import Option, check_keys
 
-__all__ = ["STIFFNESS_TABLES", "chain_from_tables", "stiffness_from_table"]
+__all__ = ["DISC_GRAVITY", "DISC_WEIGHT", "STIFFNESS_TABLES", "chain_from_tables", "disc_weights",
+           "stiffness_from_table"]
+
+#: Gravity of the disc-chain presets (m/s²): a disc's default weight is (M + m) g.  (The
+#: BHA's weights use standard gravity 9.80665, the definition of the lbf.)
+DISC_GRAVITY = 9.81
+#: ``[discs] weight_n``: the weight of each disc (its lateral force in an inclined hole is
+#: weight × sin(inclination), toward the low side).
+DISC_WEIGHT = Option("floats", "N", "weight W_i of disc i; in an inclined hole it pushes the disc toward the low "
+                     "side with W_i sin(inclination) (default (M_i + m_i) g, g = 9.81 m/s^2, no buoyancy)",
+                     default=None, key="weight_n", lo=0)
 
 #: table -> (unit suffix, {form: option}); the forms of a stiffness table.
 STIFFNESS_TABLES = {
@@ -64,7 +74,8 @@ def chain_from_tables(table: dict, contact: ContactLaw) -> DiscChain:
     discs = table.get("discs")
     if discs is None:
         raise InputError("discs", None, "required: a [discs] table (or a [string] table for a drill string)")
-    check_keys(discs, DiscChain.file_keys(), "discs")
+    check_keys(discs, DiscChain.file_keys() + (DISC_WEIGHT.file_key,), "discs")
+    discs = {k: v for k, v in discs.items() if k != DISC_WEIGHT.file_key}
     m = discs.get("mass_kg")
     if not isinstance(m, list) or len(m) < 1:
         raise InputError("discs.mass_kg", m, "a list of disc masses > 0 kg (one per disc, top first)")
@@ -78,3 +89,10 @@ def chain_from_tables(table: dict, contact: ContactLaw) -> DiscChain:
                              f"<= the disc radius radius_m[{i}] = {R[i]:g} m (the eccentric mass sits on the disc)")
     return replace(chain, lateral_stiffness=stiffness_from_table(table, "lateral_stiffness", n),
                    torsional_stiffness=stiffness_from_table(table, "torsional_stiffness", n))
+
+
+def disc_weights(table: dict, chain: DiscChain) -> np.ndarray:
+    """``[discs] weight_n`` of a chain case (N per disc), default (M_i + m_i) g."""
+    w = DISC_WEIGHT.convert((table.get("discs") or {}).get(DISC_WEIGHT.file_key), f"discs.{DISC_WEIGHT.file_key}",
+                            chain.n)
+    return chain.lateral_mass * DISC_GRAVITY if w is None else w

@@ -32,8 +32,12 @@ from .options import CaseOption, case_option, int_option, netcdf_out
 @click.argument("case_name", metavar="CASE")
 @click.option("--speeds", required=True, help="Rotary speeds START:STOP:COUNT (Hz or rpm, e.g. 0.05:0.3:26, 1rpm:3rpm:5).")
 @click.option("--hook-loads", default=None, help="Hook loads START:STOP:COUNT of a string case (N, kN, MN, e.g. 2MN:3.5MN:20).")
-@click.option("--param", default=None, help="NAME=START:STOP:COUNT (SI, or with units), NAME one of: "
-                                            + ", ".join(k for k in PARAMETERS if k != "hook_load") + ".")
+@click.option("--weights-on-bit", default=None, help="Weights on bit START:STOP:COUNT of a BHA case (N, kN, lbf, klbf, "
+                                                     "e.g. 5klbf:45klbf:9): statics and reduction per value.")
+@click.option("--param", default=None, help="NAME=START:STOP:COUNT (SI, or with units; inclination in degrees, "
+                                            "e.g. inclination=0:60:7), NAME one of: "
+                                            + ", ".join(k for k in PARAMETERS if k not in ("hook_load",
+                                                                                          "weight_on_bit")) + ".")
 @click.option("--dwell", default=None, help="Simulated time per cell (s); default max(1000 s, 20/lowest speed).")
 @click.option("--initial", cls=CaseOption, declared=get_option(RunOptions, "initial"), default=INITIAL_DEFAULT,
               show_default=True,
@@ -50,22 +54,27 @@ from .options import CaseOption, case_option, int_option, netcdf_out
                                                      "a preview of 10^4 cells in seconds.")
 @click.option("--progress/--no-progress", default=True, help="Show a progress bar counting cells.")
 @click.option("--out", required=True, help="Map file (netCDF, .nc); finished cells are kept in OUT.cells/.")
-def map_cmd(case_name, speeds, hook_loads, param, dwell, initial, workers, scheduler, serial, hook_load, stabilisers,
+def map_cmd(case_name, speeds, hook_loads, weights_on_bit, param, dwell, initial, workers, scheduler, serial, hook_load, stabilisers,
             excite_mode, dt, predict_only, progress, out) -> None:
     """Compute a regime map over rotary speed × hook load (string cases) or × a case
     parameter, resuming from OUT.cells/ if it was interrupted."""
     outp = netcdf_out(out, "MAP.nc")
-    if (hook_loads is None) == (param is None):
-        raise InputError("--hook-loads/--param", hook_loads or param, "exactly one of --hook-loads START:STOP:COUNT "
-                                                                      "or --param NAME=START:STOP:COUNT")
+    given = [x for x in (hook_loads, weights_on_bit, param) if x is not None]
+    if len(given) != 1:
+        raise InputError("--hook-loads/--weights-on-bit/--param", " ".join(given) or None,
+                         "exactly one of --hook-loads START:STOP:COUNT, --weights-on-bit START:STOP:COUNT or "
+                         "--param NAME=START:STOP:COUNT")
     sp = parse_speeds(speeds, "--speeds")
     if hook_loads is not None:
         p = PARAMETERS["hook_load"]
         values = parse_values(p, hook_loads, "--hook-loads")
+    elif weights_on_bit is not None:
+        p = PARAMETERS["weight_on_bit"]
+        values = parse_values(p, weights_on_bit, "--weights-on-bit")
     else:
         p, values = parse_param_option(param, "--param")
-        if p.name == "hook_load":
-            raise InputError("--param", param, "use --hook-loads for hook loads")
+        if p.name in ("hook_load", "weight_on_bit"):
+            raise InputError("--param", param, f"use --{p.name.replace('_', '-')}s for {p.name.replace('_', ' ')}s")
     if initial not in choices(RunOptions, "initial"):
         raise InputError("--initial", initial, f"one of {', '.join(choices(RunOptions, 'initial'))}")
     n_workers = int_option(workers, "--workers")

@@ -19,7 +19,8 @@ class ContactLaw(Validated):
 
     Each attribute is declared once (case-file key in brackets, ``[contact]`` table);
     string and BHA cases, whose lumped masses are tonnes, declare their own defaults of
-    k_s, c_s and V_0 here too (``kind_defaults``; see docs/reduce.md).
+    k_s, c_s and V_0 here too (``kind_defaults``; see docs/reduce.md and
+    docs/inclination.md).
 
     Attributes
     ----------
@@ -40,14 +41,18 @@ class ContactLaw(Validated):
 
     stiffness: float = option("float", "N/m", "wall penalty stiffness k_s", default=1e5, key="stiffness_n_per_m",
                               lo=0, lo_open=True,
-                              kind_defaults=(("string", 1e8),))  # penetration < 1 % of delta in rolling whirl
+                              kind_defaults=(("string", 1e8),    # penetration < 1 % of delta in rolling whirl
+                                             ("bha", 1e9)))      # a station lying on the wall (<= 20 kN) sinks <= 20 um
+    #                                                              (<= 5 % of a near-gauge stabiliser's 0.4 mm gap)
     damping: float = option("float", "N s/m", "wall dashpot c_s", default=0.1, key="damping_n_s_per_m", lo=0,
-                            kind_defaults=(("string", 1e5),))      # restitution ~ 0.9 for 15-65 t lumped masses
+                            kind_defaults=(("string", 1e5),        # restitution ~ 0.9 for 15-65 t lumped masses
+                                           ("bha", 1e5)))          # wall-mode damping ratio 0.02-0.09 for 0.3-6 t stations
     friction: float = option("float", "1", "dynamic friction coefficient μ_d", default=0.3,
                              key="friction_coefficient", lo=0, hi=5)
     slip_velocity: float = option("float", "m/s", "tanh regularisation speed V_0", default=1e-2,
                                   key="slip_velocity_m_per_s", lo=0, lo_open=True,
-                                  kind_defaults=(("string", 1e-3),))   # small against R Omega = 3.6-29 mm/s
+                                  kind_defaults=(("string", 1e-3),     # small against R Omega = 3.6-29 mm/s
+                                                 ("bha", 2e-2)))       # <= 7.4 % of R Omega >= 0.27 m/s (40 rpm)
     enabled: bool = option("bool", doc="false: no wall (the linear limit)", default=True)
 
     def dataset_attrs(self) -> dict:

@@ -12,6 +12,7 @@ from ..model.modes import lateral_modes
 from ..regime.classify import BACKWARD, add_regimes, regime_attrs, worst_regime
 from ..sweep.reductions import STEP_VARS as SV
 from .cells import STATUS_OK, CellTask
+from .incline import BHA_VARS
 from .spec import STRING_VARS, MapSpec
 
 __all__ = ["map_dataset"]
@@ -56,11 +57,20 @@ def map_dataset(spec: MapSpec, tasks: list[CellTask], chains: list[DiscChain], r
                         {"units": "m", "long_name": "disc radius R"})
     data["clearance_m"] = ((pname, "disc"), np.array([np.asarray(c.clearance, float) for c in chains]),
                            {"units": "m", "long_name": "radial clearance delta"})
+    if any(c.has_lateral_force for c in chains):       # gravity: the low-side regime needs it
+        data["lateral_force_n"] = ((pname, "disc"), np.array([np.hypot(c.force_x, c.force_y) for c in chains]),
+                                   {"units": "N", "long_name": "constant lateral force on the disc (its weight "
+                                    "component toward the low side)"})
     modes = np.array([lateral_modes(c).frequency_hz for c in chains])
     data["lateral_mode_hz"] = ((pname, "mode"), modes,
                                {"units": "Hz", "long_name": "lateral natural frequency of the chain without contact"})
     for k, v in (variables or {}).items():
-        units, long = STRING_VARS[k]
+        if k == "critical_speed_hz":
+            data[k] = ((pname, "critical_line"), np.asarray(v, float),
+                       {"units": "Hz", "long_name": "critical rotary speed of the critical-speed analysis (labels in "
+                        "attrs critical_line_labels)"})
+            continue
+        units, long = STRING_VARS[k] if k in STRING_VARS else BHA_VARS[k]
         data[k] = ((pname,), np.asarray(v, float), {"units": units, "long_name": long})
     data["status"] = (("speed", pname), status,
                       {"units": "1", "long_name": "cell status", "flag_values": np.array([-1, 0, 1], dtype=np.int8),

@@ -9,6 +9,9 @@ case's or the given hook load).
 name                  units    effect
 ====================  =======  ============================================================
 hook_load             N        hook load of a string case (reduction at that load)
+weight_on_bit         N        weight on bit of a BHA case (statics and reduction per value)
+inclination           deg      hole inclination: the lateral force W_i sin(inclination) of
+                               every disc (a BHA case: statics and reduction per value)
 unbalance             1        scale factor on every eccentric mass m_i (m e and M + m move)
 friction              1        wall friction coefficient μ_d
 contact_stiffness     N/m      wall penalty stiffness k_s
@@ -26,6 +29,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..bha.settings import INCLINATION, Operation
 from ..case.case import HOOK_LOAD
 from ..contact.wall import ContactLaw
 from ..errors import InputError
@@ -63,15 +67,18 @@ class MapParameter:
         coordinate) -- the option of the model it changes (e.g. ``ContactLaw.friction``)
         or, for scale factors and the hook load, one declared here.
     apply : callable, optional
-        ``apply(chain, value) -> chain``; None for ``hook_load`` (handled by the reduction).
-    string_only : bool
-        Only meaningful for drill-string cases.
+        ``apply(chain, value) -> chain``; None for ``hook_load``, ``weight_on_bit`` and
+        ``inclination`` (a reduction or the case's disc weights per value:
+        :mod:`drillwhirl.map.incline`).
+    string_only, bha_only : bool
+        Only meaningful for drill-string / BHA cases.
     """
 
     name: str
     option: Option
     apply: Callable[[DiscChain, float], DiscChain] | None = None
     string_only: bool = False
+    bha_only: bool = False
 
     @property
     def units(self) -> str:
@@ -83,7 +90,9 @@ class MapParameter:
 
     def check(self, value: float, field: str) -> float:
         if not self.option.in_range(value):
-            raise InputError(field, value, f"a {self.name} {self.option.range_text() or 'finite'}")
+            what = self.name.replace("_", " ")
+            raise InputError(field, value, f"{'an' if what[0] in 'aeiou' else 'a'} {what} "
+                                           f"{self.option.range_text() or 'finite'}")
         return float(value)
 
 
@@ -93,6 +102,9 @@ def _factor(doc: str) -> Option:
 
 PARAMETERS: dict[str, MapParameter] = {p.name: p for p in (
     MapParameter("hook_load", replace(HOOK_LOAD, doc="hook load"), string_only=True),
+    MapParameter("weight_on_bit", replace(get_option(Operation, "weight_on_bit"), doc="weight on bit", default=None),
+                 bha_only=True),
+    MapParameter("inclination", replace(INCLINATION, doc="hole inclination from vertical")),
     MapParameter("unbalance", _factor("eccentric mass scale factor (m_i / m_i of the case)"),
                  apply=_scale("eccentric_mass")),
     MapParameter("friction", get_option(ContactLaw, "friction"), apply=_contact("friction")),

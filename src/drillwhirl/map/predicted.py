@@ -55,7 +55,8 @@ def predicted_map(spec: MapSpec) -> xr.Dataset:
                              {"units": "Hz", "long_name": "lateral natural frequency of the chain without contact"})
     ds = ds.assign_coords(mode=("mode", np.arange(1, chains[0].n + 1), {"units": "1", "long_name": "lateral mode"}))
     for k, v in (variables or {}).items():
-        ds[k] = ((pname,), np.asarray(v, float), {"units": "", "long_name": k})
+        dims = (pname, "critical_line") if k == "critical_speed_hz" else (pname,)
+        ds[k] = (dims, np.asarray(v, float), {"units": "Hz" if k == "critical_speed_hz" else "", "long_name": k})
     ds.attrs.update({k: v for k, v in case_attrs.items() if k not in ds.attrs})
     ds.attrs.update({"drillwhirl_version": __version__, "case": spec.case.name, "case_kind": spec.case.kind,
                      "dwell_s": spec.dwell(), "initial_offset_fraction": float(spec.initial_offset_fraction),

@@ -1,6 +1,7 @@
 """What a map computes: the grid, the chain of every parameter value and the cell tasks.
 
-Default dwell (:func:`default_dwell_s`): ``max(1000 s, 20 / f_min)``.  The analysed second
+Default dwell (:func:`default_dwell_s`): ``max(1000 s, 20 / f_min)`` (BHA cases:
+``max(20 s, 20 / f_min)``).  The analysed second
 half then (a) starts after ≥ 5 lateral damping times 2(M+m)/c of the paper's two-disc
 model (105 s), and (b) resolves the synchronous line of the slowest cell: the spectrum
 resolution (:meth:`~drillwhirl.spectrum.averaged.SpectrumOptions.resolution_hz`, 5/dwell
@@ -24,24 +25,30 @@ from ..spectrum.averaged import SpectrumOptions
 from ..study.sweep import case_chain
 from ..sweep.options import RunOptions
 from .cells import CellTask, make_task
+from .incline import bha_map_chains, inclined_chains
 from .params import MapParameter, get_parameter
 
 #: The start of every cell unless the map says otherwise: the ``[run] initial`` default.
 INITIAL_DEFAULT = get_option(RunOptions, "initial").default
 
-__all__ = ["INITIAL_DEFAULT", "MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
+__all__ = ["BHA_MIN_DWELL_S", "INITIAL_DEFAULT", "MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
 
 MIN_DWELL_S = 1000.0
+#: Floor of the default dwell of a BHA map: its stations' damping ratio 0.05 at their
+#: frequencies of 1-100 Hz damps a transient in seconds (the 1000 s floor is five damping
+#: times of the paper's two-disc model); the 20 / f_min rule still resolves the slowest spin.
+BHA_MIN_DWELL_S = 20.0
 RESOLVED_LINES = 4.0          # synchronous line ≥ this many resolutions away from 0 Hz
 
 
-def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None) -> float:
-    """The default dwell of a map cell [s]: ``max(1000 s, 20 / min(speed))`` (see module doc)."""
+def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None, min_dwell_s: float = MIN_DWELL_S) -> float:
+    """The default dwell of a map cell [s]: ``max(min_dwell_s, 20 / min(speed))`` (see
+    module doc; ``min_dwell_s`` is 1000 s, :data:`BHA_MIN_DWELL_S` for BHA cases)."""
     sp = spectrum or SpectrumOptions()
     fmin = float(np.min(speeds_hz))
     # resolution_hz(T) = c / T  ->  T = c * RESOLVED_LINES / fmin
     c = sp.resolution_hz(1.0)
-    return float(max(MIN_DWELL_S, c * RESOLVED_LINES / fmin))
+    return float(max(min_dwell_s, c * RESOLVED_LINES / fmin))
 
 
 @dataclass(frozen=True)
@@ -107,7 +114,8 @@ class MapSpec:
         """The dwell of every cell [s] (given, or :func:`default_dwell_s` for the case's spectrum options)."""
         if self.dwell_s is not None:
             return float(self.dwell_s)
-        return default_dwell_s(self.speeds_hz, self.run_options().spectrum)
+        return default_dwell_s(self.speeds_hz, self.run_options().spectrum,
+                               BHA_MIN_DWELL_S if self.case.kind == "bha" else MIN_DWELL_S)
 
 
 #: Reduction attrs that do not depend on the hook load (kept as map attrs).
@@ -127,7 +135,12 @@ def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
     p = spec.param
     if p.string_only and case.kind != "string":
         raise InputError("--hook-loads", list(spec.values), f"a hook load needs a drill-string case; {case.name} is a "
-                                                             "disc chain (use --param NAME=... instead)")
+                                                             f"{case.kind} case (use --param NAME=... instead)")
+    if p.bha_only and case.kind != "bha":
+        raise InputError("--weights-on-bit", list(spec.values), f"a weight on bit needs a BHA case; {case.name} is a "
+                                                                f"{case.kind} case")
+    if case.kind == "bha" and p.name in ("weight_on_bit", "inclination"):
+        return bha_map_chains(spec)
     chains, per = [], []
     if p.name == "hook_load":
         for v in spec.values:
@@ -137,7 +150,8 @@ def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
     else:
         hook = spec.hook_load_n if spec.hook_load_n is not None else getattr(case, "hook_load_n", None)
         base, a = case_chain(case, spec.excite_mode, hook if case.kind == "string" else None, spec.stabilisers)
-        chains = [p.apply(base, float(v)) for v in spec.values]
+        chains = inclined_chains(case, base, spec.values) if p.name == "inclination" else \
+            [p.apply(base, float(v)) for v in spec.values]
         per = [a] * len(chains)
     n = {c.n for c in chains}
     if len(n) != 1:
@@ -170,7 +184,8 @@ def build_tasks(spec: MapSpec) -> tuple[list[CellTask], list[DiscChain], dict, d
     if len(spec.values) == 0:
         raise InputError("--param", spec.parameter, "at least one value")
     for v in spec.values:
-        spec.param.check(float(v), "--hook-loads" if spec.parameter == "hook_load" else "--param")
+        spec.param.check(float(v), {"hook_load": "--hook-loads", "weight_on_bit": "--weights-on-bit"}.get(
+            spec.parameter, "--param"))
     dwell = spec.dwell()
     if not (math.isfinite(dwell) and dwell > 0):
         raise InputError("--dwell", dwell, "a duration > 0 s")

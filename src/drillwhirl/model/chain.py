@@ -21,6 +21,7 @@ import numpy as np
 from ..contact.wall import ContactLaw
 from ..errors import InputError
 from ..schema import Validated, option
+from ..schema.checks import check_stiffness_matrix
 
 
 def chain_stiffness(ground, coupling) -> np.ndarray:
@@ -70,7 +71,8 @@ class DiscChain(Validated):
     radius: np.ndarray = option("floats", "m", "disc radius R_i", key="radius_m", lo=0, lo_open=True)
     clearance: np.ndarray = option("floats", "m", "radial clearance δ_i to the wall", key="clearance_m", lo=0,
                                    lo_open=True)
-    lateral_stiffness: np.ndarray = option("matrix", "N/m", "lateral stiffness matrix K (same in x and y)")
+    lateral_stiffness: np.ndarray = option("symmetric", "N/m", "lateral stiffness matrix K (same in x and y; "
+                                           "positive semi-definite unless wall_held)")
     torsional_stiffness: np.ndarray = option("matrix", "N m/rad", "torsional stiffness matrix K_t (on θ)")
     contact: ContactLaw = field(default_factory=ContactLaw)
     names: tuple[str, ...] = option("names", doc="disc names (default 'disc 1', 'disc 2', ...)", default=())
@@ -79,6 +81,9 @@ class DiscChain(Validated):
                                  key="force_x_n", in_files=False)
     force_y: np.ndarray = option("floats", "N", "constant lateral force on disc i along y (default 0)", default=None,
                                  key="force_y_n", in_files=False)
+    wall_held: bool = option("bool", doc="the lateral stiffness may be indefinite: an assembly buckled without "
+                             "the wall, reduced about a static state that the wall holds (a BHA)", default=False,
+                             in_files=False)
 
     def _count(self) -> int:
         n = int(np.asarray(self.mass).size)
@@ -87,6 +92,9 @@ class DiscChain(Validated):
         return n
 
     def _check(self, where: str) -> None:
+        if not self.wall_held:
+            check_stiffness_matrix(self.lateral_stiffness, f"{where}.lateral_stiffness" if where else
+                                   "lateral_stiffness", "N/m")
         for name in ("phase", "force_x", "force_y"):
             if getattr(self, name) is None:
                 object.__setattr__(self, name, np.zeros(self.n))

@@ -7,7 +7,9 @@ The fastest linearised dynamics of the chain in contact are
 * the friction "damper" in rolling contact, a real eigenvalue
   λ_f = μ_d F_n / V_0 · (1/M̃ + R²/J_eff), J_eff = J + m e² M/M̃, with F_n estimated as
   the centripetal force of rolling backward whirl at the top speed plus the constant
-  lateral force of the disc (gravity in an inclined hole), F_n ≈ M̃ δ (R/δ · 2π f_max)² + |F_c|.
+  lateral force of the disc (gravity in an inclined hole), F_n ≈ M̃ ρ (R/ρ · 2π f_max)² + |F_c|,
+  with the rolling radius ρ = δ unless the penalty wall cannot hold the orbit within a
+  clearance (:func:`rolling_radius`).
 
 RK4 is stable for |h ω| < 2√2 on the imaginary axis and h λ < 2.785 on the negative
 real axis.  :func:`auto_time_step` takes the smallest of 0.7 × that limit, 1/6 of the
@@ -54,10 +56,11 @@ def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
     tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
     R = np.asarray(chain.radius, float)
     d = np.asarray(chain.clearance, float)
-    whirl_hz = max_speed_hz * float(np.max(R / d))
+    rho = rolling_radius(chain, max_speed_hz)
+    whirl_hz = max_speed_hz * float(np.max(R / rho))
     if chain.contact.enabled:
-        wc = float(np.max(np.sqrt((chain.contact.stiffness + np.diag(K)) / mt)))
-        fn = mt * d * (R / d * 2 * math.pi * max_speed_hz) ** 2
+        wc = float(np.max(np.sqrt(np.abs(chain.contact.stiffness + np.diag(K)) / mt)))
+        fn = mt * rho * (R / rho * 2 * math.pi * max_speed_hz) ** 2
         if chain.has_lateral_force:        # the wall also carries the constant lateral force
             fn = fn + np.hypot(chain.force_x, chain.force_y)
         jeff = np.asarray(chain.polar_inertia) + chain.unbalance * np.asarray(chain.eccentricity) * np.asarray(chain.mass) / mt
@@ -74,6 +77,25 @@ def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
     if whirl_hz > 0:
         auto = min(auto, 1.0 / (40.0 * whirl_hz))
     return StabilityReport(wc, lat, tor, lam, limit, auto)
+
+
+def rolling_radius(chain: DiscChain, speed_hz: float) -> np.ndarray:
+    r"""Orbit radius [m] of rolling backward whirl at ``speed_hz`` in the step estimate.
+
+    The rolling orbit needs the centripetal force :math:`\tilde M (R\Omega)^2/\rho`; the
+    penalty wall gives it by a penetration, :math:`k_s(\rho - \delta)`, so
+    :math:`\rho(\rho - \delta) = A = \tilde M R^2\Omega^2/k_s`.  Where the wall holds the
+    orbit within a clearance (:math:`A \le \delta^2`: every paper case, penetration below
+    62 % of δ) the estimate keeps :math:`\rho = \delta` (so their steps are unchanged);
+    beyond, the sunk radius :math:`\rho = (\delta + \sqrt{\delta^2 + 4A})/2` (a near-gauge
+    stabiliser of a BHA, R/δ ≈ 300, where ρ = δ would ask for a whirl at 300 × the spin
+    and mega-newton wall forces that the penalty wall cannot give).
+    """
+    d = np.asarray(chain.clearance, float)
+    if not chain.contact.enabled:
+        return d
+    a = chain.lateral_mass * (np.asarray(chain.radius, float) * 2 * math.pi * speed_hz) ** 2 / chain.contact.stiffness
+    return np.where(a > d * d, 0.5 * (d + np.sqrt(d * d + 4.0 * a)), d)
 
 
 def auto_time_step(chain: DiscChain, max_speed_hz: float) -> float:

@@ -21,7 +21,14 @@ Decision order (the first rule that matches wins):
    ``≤ rolling_slip_ratio`` and the kinematic ratio ``κ = −whirl_hz δ / (R spin_mean)``
    (= 1 for rolling without slip, whirl = −(R/δ)·spin) is within
    ``rolling_whirl_tolerance`` of 1; otherwise **slipping** (4).
-6. otherwise sustained **forward rub** (2).
+6. sustained, not backward, on a disc that carries a lateral force (gravity in an inclined
+   hole, ``lateral_force_n > 0``) and whose centre barely moves round the hole,
+   ``|whirl_hz| ≤ resting_whirl_ratio · speed``: **lying on the low side** (6) -- steady
+   contact without whirl (friction drags the disc a little up the wall, to where the
+   weight's tangential part balances it), which is neither forward rub nor backward whirl.
+   Without a lateral force (a vertical hole) this rule never applies, so vertical results
+   are classified as before.
+7. otherwise sustained **forward rub** (2).
 
 Bending severity (:func:`bending`): for a whirling shaft the bending stress at a material
 fibre follows the deflection seen in the frame that spins with the shaft,
@@ -57,14 +64,16 @@ REGIMES: tuple[tuple[int, str, str], ...] = (
     (3, "backward_rolling", "backward whirl, rolling on the wall (whirl ≈ −(R/δ)·spin)"),
     (4, "backward_slipping", "backward whirl with slip"),
     (5, "stick_slip", "torsional stick-slip (the disc's spin stalls)"),
+    (6, "low_side", "lying on the low side (steady wall contact without whirl, pressed by gravity)"),
 )
-UNDETERMINED, NO_CONTACT, IMPACTS, FORWARD_RUB, BACKWARD_ROLLING, BACKWARD_SLIPPING, STICK_SLIP = range(-1, 6)
+UNDETERMINED, NO_CONTACT, IMPACTS, FORWARD_RUB, BACKWARD_ROLLING, BACKWARD_SLIPPING, STICK_SLIP, LOW_SIDE = range(-1, 7)
 CODES = tuple(c for c, _, _ in REGIMES)
 NAMES = {c: n for c, n, _ in REGIMES}
 DESCRIPTIONS = {c: d for c, _, d in REGIMES}
 BACKWARD = (BACKWARD_ROLLING, BACKWARD_SLIPPING)
 #: Regimes from the most to the least harmful (for "worst regime over the discs").
-SEVERITY_ORDER = (BACKWARD_ROLLING, BACKWARD_SLIPPING, STICK_SLIP, IMPACTS, FORWARD_RUB, NO_CONTACT, UNDETERMINED)
+SEVERITY_ORDER = (BACKWARD_ROLLING, BACKWARD_SLIPPING, STICK_SLIP, IMPACTS, FORWARD_RUB, LOW_SIDE, NO_CONTACT,
+                  UNDETERMINED)
 
 
 @dataclass(frozen=True)
@@ -96,6 +105,11 @@ class RegimeThresholds:
         Stick-slip when the smallest spin of the step is at or below this fraction of
         the drive speed [-].  Default 0.1: the spin falls by 90 % or reverses.  Steady
         whirl regimes of the two-disc model dip by at most ~45 %.
+    resting_whirl_ratio : float
+        A disc with a lateral force in sustained contact lies on the low side when
+        ``|whirl_hz| ≤ ratio · speed_hz`` [-].  Default 0.1: forward rub whirls at +1 ×
+        the speed and backward whirl at −R/δ ×; a disc lying on the wall (two-disc model at
+        5-60°, BHA stations at 30°) turns round the hole at |whirl| < 0.01 × the speed.
     """
 
     no_contact_fraction: float = 1e-3
@@ -104,10 +118,11 @@ class RegimeThresholds:
     rolling_slip_ratio: float = 0.1
     rolling_whirl_tolerance: float = 0.1
     stall_spin_ratio: float = 0.1
+    resting_whirl_ratio: float = 0.1
 
     def __post_init__(self):
         for name in ("no_contact_fraction", "sustained_contact_fraction", "backward_whirl_ratio",
-                     "rolling_slip_ratio", "rolling_whirl_tolerance", "stall_spin_ratio"):
+                     "rolling_slip_ratio", "rolling_whirl_tolerance", "stall_spin_ratio", "resting_whirl_ratio"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v >= 0):
                 raise InputError(f"regime.{name}", v, "a finite number >= 0")
@@ -120,7 +135,7 @@ class RegimeThresholds:
 
 
 def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_min_hz, speed_hz, radius_m,
-             clearance_m, thresholds: RegimeThresholds | None = None) -> np.ndarray:
+             clearance_m, thresholds: RegimeThresholds | None = None, lateral_force_n=None) -> np.ndarray:
     """Regime codes (int8) of broadcastable arrays of per-step quantities.
 
     Parameters
@@ -138,6 +153,9 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
     radius_m, clearance_m : array_like
         Disc radius R and radial clearance δ [m].
     thresholds : RegimeThresholds, optional
+    lateral_force_n : array_like, optional
+        Magnitude of the disc's constant lateral force [N] (gravity; default 0: the
+        low-side rule does not apply).
 
     Returns
     -------
@@ -155,6 +173,10 @@ def classify(contact_fraction, whirl_hz, slip_mean_m_per_s, spin_mean_hz, spin_m
         backward = w <= -th.backward_whirl_ratio * np.abs(sp)
         rolling = (slip_ratio <= th.rolling_slip_ratio) & (np.abs(kin - 1.0) <= th.rolling_whirl_tolerance)
         stall = (sp > 0) & (smin <= th.stall_spin_ratio * sp)
+    if lateral_force_n is not None:
+        lf = np.broadcast_to(np.asarray(lateral_force_n, dtype=float), cf.shape)
+        with np.errstate(invalid="ignore"):
+            out[(lf > 0) & ~backward & (np.abs(w) <= th.resting_whirl_ratio * np.abs(sp))] = LOW_SIDE
     out[backward & rolling] = BACKWARD_ROLLING
     out[backward & ~rolling] = BACKWARD_SLIPPING
     out[cf < th.sustained_contact_fraction] = IMPACTS
@@ -222,7 +244,8 @@ def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.Da
     """The regime (int8, CF flags) of every disc of a sweep or map Dataset.
 
     ``ds`` needs the variables of :data:`REQUIRED` and ``speed_hz(step)`` (sweep) or a
-    ``speed`` coordinate [Hz] (map); the result has the dims of ``contact_fraction``.
+    ``speed`` coordinate [Hz] (map), and uses ``lateral_force_n`` (per disc) where present;
+    the result has the dims of ``contact_fraction``.
     """
     missing = [k for k in REQUIRED if k not in ds]
     if missing:
@@ -230,7 +253,8 @@ def regimes(ds: xr.Dataset, thresholds: RegimeThresholds | None = None) -> xr.Da
     dims = ds["contact_fraction"].dims
     arrs = [_aligned(ds[k], dims) for k in REQUIRED[:5]]
     arrs += [_aligned(_speed(ds), dims), _aligned(ds["radius_m"], dims), _aligned(ds["clearance_m"], dims)]
-    codes = classify(*arrs, thresholds=thresholds)
+    lf = _aligned(ds["lateral_force_n"], dims) if "lateral_force_n" in ds else None
+    codes = classify(*arrs, thresholds=thresholds, lateral_force_n=lf)
     codes = np.broadcast_to(codes, tuple(ds["contact_fraction"].shape)).astype(np.int8)
     return xr.DataArray(codes, dims=dims, coords={k: v for k, v in ds["contact_fraction"].coords.items()},
                         attrs=regime_attrs(thresholds))

@@ -32,8 +32,9 @@ def check_keys(table: Any, allowed: Sequence[str], where: str) -> None:
                              f"unknown key; {did_you_mean(key, allowed)}allowed keys: {', '.join(allowed)}")
 
 
-def check_stiffness_matrix(a: np.ndarray, path: str, units: str) -> None:
-    """A stiffness matrix must be square, finite, symmetric and positive semi-definite."""
+def check_stiffness_matrix(a: np.ndarray, path: str, units: str, definite: bool = True) -> None:
+    """A stiffness matrix must be square, finite, symmetric and (``definite``) positive
+    semi-definite."""
     if a.ndim != 2 or a.shape[0] != a.shape[1]:
         raise InputError(path, a.tolist(), "a square matrix")
     if not np.all(np.isfinite(a)):
@@ -44,6 +45,8 @@ def check_stiffness_matrix(a: np.ndarray, path: str, units: str) -> None:
         i, j = np.unravel_index(int(np.argmax(np.abs(a - a.T))), a.shape)
         raise InputError(f"{path}[{i}][{j}]", float(a[i, j]),
                          f"a symmetric matrix: entry [{j}][{i}] is {a[j, i]:g} {units}")
+    if not definite:
+        return
     w = np.linalg.eigvalsh(0.5 * (a + a.T)) if a.size else np.zeros(1)
     if w.min() < -1e-9 * scale:
         raise InputError(path, a.tolist(), f"a positive semi-definite matrix (smallest eigenvalue {w.min():g} {units})")

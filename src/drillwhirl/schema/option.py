@@ -23,7 +23,7 @@ class _Required:
 
 REQUIRED = _Required()
 
-KINDS = ("float", "int", "bool", "choice", "str", "floats", "matrix", "names")
+KINDS = ("float", "int", "bool", "choice", "str", "floats", "matrix", "symmetric", "names")
 
 
 @dataclass(frozen=True)
@@ -35,7 +35,8 @@ class Option:
     kind : str
         ``float``, ``int``, ``bool``, ``choice`` (one of ``choices``), ``str``, ``floats``
         (one number per element, or one for all), ``matrix`` (square, symmetric, positive
-        semi-definite), ``names`` (one string per element).
+        semi-definite), ``symmetric`` (square and symmetric; the owner checks definiteness),
+        ``names`` (one string per element).
     units : str
         SI unit of the stored value ("" or "1": dimensionless).
     doc : str
@@ -185,7 +186,7 @@ class Option:
                     or not all(isinstance(s, str) for s in v):
                 raise InputError(path, v, f"a list of {n} strings" if n is not None else "a list of strings")
             return tuple(v)
-        return self._matrix(v, path, n)
+        return self._matrix(v, path, n, definite=k == "matrix")
 
     def _floats(self, v: Any, path: str, n: int | None):
         one = self.allowed().replace("a list of finite numbers, each ", "a finite number ")
@@ -202,7 +203,7 @@ class Option:
             raise InputError(path, v, f"a list of {n} numbers (one per disc); got {len(v)}")
         return np.array([self._number(x, f"{path}[{i}]", one) for i, x in enumerate(v)], dtype=float)
 
-    def _matrix(self, v: Any, path: str, n: int | None) -> np.ndarray:
+    def _matrix(self, v: Any, path: str, n: int | None, definite: bool = True) -> np.ndarray:
         if isinstance(v, np.ndarray):
             v = v.tolist()
         if not isinstance(v, (list, tuple)) or (n is not None and len(v) != n):
@@ -216,7 +217,7 @@ class Option:
                     raise InputError(f"{path}[{i}][{j}]", x, f"a finite number {self.units}")
             rows.append([float(x) for x in row])
         a = np.asarray(rows, dtype=float).reshape(len(rows), len(rows))
-        check_stiffness_matrix(a, path, self.units)
+        check_stiffness_matrix(a, path, self.units, definite)
         return a
 
 

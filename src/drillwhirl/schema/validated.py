@@ -54,12 +54,12 @@ class Validated:
     def __post_init__(self) -> None:
         where = self._where()
         for o in options(self):
-            if o.kind in ("floats", "names", "matrix"):
+            if o.kind in ("floats", "names", "matrix", "symmetric"):
                 continue
             object.__setattr__(self, o.name, o.convert(getattr(self, o.name), _path(where, o.file_key)))
         n = self._count()
         for o in options(self):
-            if o.kind in ("floats", "names", "matrix"):
+            if o.kind in ("floats", "names", "matrix", "symmetric"):
                 object.__setattr__(self, o.name, o.convert(getattr(self, o.name), _path(where, o.file_key), n))
         self._check(where)
 

@@ -7,7 +7,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..bha.loads import sin_deg
 from ..case.case import Case
+from ..case.tables import DISC_GRAVITY
 from ..errors import DrillwhirlWarning, InputError, StabilityError
 from ..model.chain import DiscChain
 from ..model.modes import tune_to_mode
@@ -16,6 +18,7 @@ from ..reduce.outputs import add_string_outputs
 from ..sweep.options import RunOptions
 from ..sweep.programme import SweepSpec
 from ..sweep.runner import run_programme
+from .bha_case import bha_case_chain
 from .string import reduced_chain
 
 __all__ = ["case_chain", "sweep_spec", "case_run_options", "run_case_sweep"]
@@ -27,10 +30,17 @@ def case_chain(case: Case, excite_mode: int | None = None, hook_load_n: float | 
     describing how it was obtained."""
     attrs: dict = {}
     if case.kind == "bha":
-        raise InputError("CASE", case.name, "a disc-chain or drill-string case: a BHA case has no whirl chain yet "
-                         "(use drillwhirl bha, statics or critical-speeds)")
+        if hook_load_n is not None or stabilisers is not None:
+            raise InputError("--hook-load" if hook_load_n is not None else "--stabilisers",
+                             hook_load_n if hook_load_n is not None else stabilisers,
+                             "nothing for a BHA case (its weight on bit and stabilisers are in the case)")
+        chain, attrs, _ = bha_case_chain(case, excite_mode=excite_mode)
+        return chain, attrs
     if case.kind == "string":
         chain, attrs = reduced_chain(case, hook_load_n=hook_load_n, stabilisers=stabilisers)
+        if case.inclination != 0.0:     # the tributary steel weight (no buoyancy: the paper string is in air)
+            chain = chain.with_(force_x=chain.lateral_mass * DISC_GRAVITY * sin_deg(case.inclination))
+            attrs["inclination_deg"] = float(case.inclination)
     else:
         chain = case.chain
     if excite_mode is not None:

@@ -93,6 +93,10 @@ def build_dataset(chain: DiscChain, steps, options, state, grids, case_name: str
                              ("eccentricity", "m", "eccentricity e"), ("phase", "rad", "unbalance phase φ")):
         data[key + ("_m" if units == "m" else "_kg" if units == "kg" else "_rad")] = (
             ("disc",), np.asarray(getattr(chain, key), dtype=float), {"units": units, "long_name": long})
+    if chain.has_lateral_force:          # gravity in an inclined hole (the low-side regime reads it)
+        data["lateral_force_n"] = (("disc",), np.hypot(chain.force_x, chain.force_y),
+                                   {"units": "N", "long_name": "constant lateral force on the disc (its weight "
+                                    "component toward the low side)"})
     coords = {
         "step": ("step", np.arange(ns), {"long_name": "speed step index"}),
         "disc": ("disc", disc, {"long_name": "disc index (0 = top)"}),
