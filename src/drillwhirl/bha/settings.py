@@ -42,7 +42,7 @@ class Well(FieldUnits):
 
 @dataclass(frozen=True)
 class HoleInclination(FieldUnits):
-    """``[well]`` of a disc-chain or drill-string case: the inclination alone (degrees).
+    r"""``[well]`` of a disc-chain or drill-string case: the inclination alone (degrees).
 
     Each disc then carries the constant lateral force :math:`W_i \sin\alpha` toward the low
     side (+x), :math:`W_i` its weight (``[discs] weight_n``, default :math:`(M_i + m_i) g`;

@@ -18,12 +18,28 @@ from ..case.case import EXCITE_MODE, HOOK_LOAD
 from ..errors import InputError
 from ..model.modes import lateral_modes, modal_participation, torsional_modes, tune_to_mode
 from ..study import case_reduction
+from ..study.bha import fe_lateral_hz
+from ..study.bha_case import bha_case_chain
 from ..reduce.settings import StabiliserSettings
 from ..schema import get_option
 from ..units import parse_quantity
 from .options import case_option
 
-__all__ = ["reduce", "COMMANDS", "reduction_summary"]
+__all__ = ["reduce", "COMMANDS", "reduction_summary", "bha_reduction_summary"]
+
+
+def bha_reduction_summary(case, excite_mode: int | None = None) -> dict:
+    """``reduce --json`` of a BHA case: the stations, their masses, weights, walls, the
+    lumped against the finite-element lateral frequencies (about the static state, wall
+    off) and the chain's unbalance (SI, Hz)."""
+    chain, attrs, red = bha_case_chain(case, excite_mode=excite_mode)
+    out = {"case": case.name, "case_kind": "bha", **red.as_dict(),
+           "fe_hz": _list(fe_lateral_hz(red, min(red.n, 6))),
+           "eccentric_mass_kg": _list(chain.eccentric_mass), "eccentricity_m": _list(chain.eccentricity),
+           "lateral_damping_n_s_per_m": _list(chain.lateral_damping),
+           "torsional_damping_n_m_s_per_rad": _list(chain.torsional_damping),
+           "torsional_hz": _list(torsional_modes(chain).frequency_hz), "modelling_choices": attrs["modelling_choices"]}
+    return out
 
 
 def _num(x) -> float | None:
@@ -42,8 +58,13 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
                       form: str | None = None, excite_mode: int | None = None) -> dict:
     """Everything ``reduce --json`` prints (SI units, frequencies in Hz)."""
     case = load_case(case_name)
+    if case.kind == "bha":
+        if hook_load is not None or stabilisers is not None or form is not None:
+            raise InputError("--hook-load/--stabilisers/--form", hook_load or stabilisers or form,
+                             "nothing for a BHA case (its stations follow from its statics)")
+        return bha_reduction_summary(case, excite_mode)
     if case.kind != "string":
-        raise InputError("CASE", case_name, "a drill-string case (with a [string] table), e.g. paper-drillstring")
+        raise InputError("CASE", case_name, "a drill-string or BHA case, e.g. paper-drillstring, bha-8.5in-vertical")
     h = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
     if stabilisers is not None and stabilisers < 1:
         raise InputError("--stabilisers", stabilisers, "an integer >= 1")
@@ -109,10 +130,20 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
 @case_option("--excite-mode", EXCITE_MODE, type=int, help="Tune the unbalance to this lateral mode.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 def reduce(case_name: str, hook_load, stabilisers, form, excite_mode, as_json: bool) -> None:
-    """Reduce a string case to its stabiliser chain and compare frequencies with the FE model."""
+    """Reduce a string case to its stabiliser chain (a BHA case to its stations) and compare
+    frequencies with the FE model."""
     out = reduction_summary(case_name, hook_load, stabilisers, form, excite_mode)
     if as_json:
         click.echo(json.dumps(out, indent=2))
+        return
+    if out.get("case_kind") == "bha":
+        click.echo(f"{out['case']}: {len(out['z_m'])} stations at WOB {out['weight_on_bit_n'] / 4448.2216152605:.4g} "
+                   f"klbf, {out['inclination_deg']:g} deg (top first)")
+        for k, nm in enumerate(out["names"]):
+            click.echo(f"  {k + 1:2d} {nm:40s} {out['kind'][k]:13s} mass {out['lateral_mass_kg'][k]:9.1f} kg  "
+                       f"R/delta {out['radius_m'][k] / out['clearance_m'][k]:7.1f}  F_x {out['lateral_force_n'][k]:9.1f} N")
+        click.echo("lateral Hz (lumped / FE): " + ", ".join(f"{a:.4g}/{b:.4g}" for a, b in zip(out["lumped_hz"],
+                                                                                          out["fe_hz"])))
         return
     click.echo(f"{out['case']}: {out['n_stabilisers']} stabilisers ({out['form']}), hook load "
                f"{out['hook_load_n'] / 1e6:.4g} MN = {out['hook_load_over_min']:.4f} x minimum "

@@ -83,7 +83,7 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
                     results[t.key] = r
         info["cell_wall_s"] = float(sum(r["wall_s"] for r in results.values()))
         ds = map_dataset(spec, tasks, chains, results, case_attrs, info, variables)
-        return add_prediction(ds, spec, chains) if spec.predict else ds
+        return add_prediction(ds, spec, chains) if spec.predicts else ds
     finally:
         if tmp is not None:
             tmp.cleanup()

@@ -1,7 +1,7 @@
 """What a map computes: the grid, the chain of every parameter value and the cell tasks.
 
 Default dwell (:func:`default_dwell_s`): ``max(1000 s, 20 / f_min)`` (BHA cases:
-``max(20 s, 20 / f_min)``).  The analysed second
+``max(15 s, 10 / f_min)``).  The analysed second
 half then (a) starts after ≥ 5 lateral damping times 2(M+m)/c of the paper's two-disc
 model (105 s), and (b) resolves the synchronous line of the slowest cell: the spectrum
 resolution (:meth:`~drillwhirl.spectrum.averaged.SpectrumOptions.resolution_hz`, 5/dwell
@@ -37,18 +37,24 @@ MIN_DWELL_S = 1000.0
 #: Floor of the default dwell of a BHA map: its stations' damping ratio 0.05 at their
 #: frequencies of 1-100 Hz damps a transient in seconds (the 1000 s floor is five damping
 #: times of the paper's two-disc model); the 20 / f_min rule still resolves the slowest spin.
-BHA_MIN_DWELL_S = 20.0
+BHA_MIN_DWELL_S = 15.0
+#: A BHA map's regimes come from time-domain reductions (contact fraction, mean orbital
+#: rate, slip, spin), not from spectra: its slowest spin line is kept 2 resolutions from
+#: 0 Hz (10 / f_min: 15 s at 40 rpm) instead of 4.
+BHA_RESOLVED_LINES = 2.0
 RESOLVED_LINES = 4.0          # synchronous line ≥ this many resolutions away from 0 Hz
 
 
-def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None, min_dwell_s: float = MIN_DWELL_S) -> float:
-    """The default dwell of a map cell [s]: ``max(min_dwell_s, 20 / min(speed))`` (see
-    module doc; ``min_dwell_s`` is 1000 s, :data:`BHA_MIN_DWELL_S` for BHA cases)."""
+def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None, min_dwell_s: float = MIN_DWELL_S,
+                    lines: float = None) -> float:
+    """The default dwell of a map cell [s]: ``max(min_dwell_s, c · lines / min(speed))``
+    (see module doc; 1000 s and 4 lines, 20 / f_min; BHA cases :data:`BHA_MIN_DWELL_S` and
+    :data:`BHA_RESOLVED_LINES`, 10 / f_min)."""
     sp = spectrum or SpectrumOptions()
     fmin = float(np.min(speeds_hz))
     # resolution_hz(T) = c / T  ->  T = c * RESOLVED_LINES / fmin
     c = sp.resolution_hz(1.0)
-    return float(max(min_dwell_s, c * RESOLVED_LINES / fmin))
+    return float(max(min_dwell_s, c * (RESOLVED_LINES if lines is None else lines) / fmin))
 
 
 @dataclass(frozen=True)
@@ -83,9 +89,11 @@ class MapSpec:
         None keeps the case's value).
     thresholds : RegimeThresholds
         Classifier thresholds.
-    predict : bool
+    predict : bool, optional
         Add the regimes predicted by theory (:mod:`drillwhirl.map.predicted`) beside the
-        simulated ones.
+        simulated ones.  Default: yes, except for BHA cases (the theory's screening is
+        validated on the paper's chains, not on a buckled, wall-held BHA chain with
+        near-gauge stabilisers, and costs minutes for a dozen stations).
     """
 
     case: Case
@@ -100,7 +108,12 @@ class MapSpec:
     excite_mode: int | None = None
     run: dict = field(default_factory=dict)
     thresholds: RegimeThresholds = field(default_factory=RegimeThresholds)
-    predict: bool = True
+    predict: bool | None = None
+
+    @property
+    def predicts(self) -> bool:
+        """Whether the simulated map gets the theory's predictions (see ``predict``)."""
+        return self.case.kind != "bha" if self.predict is None else bool(self.predict)
 
     @property
     def param(self) -> MapParameter:
@@ -114,8 +127,9 @@ class MapSpec:
         """The dwell of every cell [s] (given, or :func:`default_dwell_s` for the case's spectrum options)."""
         if self.dwell_s is not None:
             return float(self.dwell_s)
-        return default_dwell_s(self.speeds_hz, self.run_options().spectrum,
-                               BHA_MIN_DWELL_S if self.case.kind == "bha" else MIN_DWELL_S)
+        if self.case.kind == "bha":
+            return default_dwell_s(self.speeds_hz, self.run_options().spectrum, BHA_MIN_DWELL_S, BHA_RESOLVED_LINES)
+        return default_dwell_s(self.speeds_hz, self.run_options().spectrum)
 
 
 #: Reduction attrs that do not depend on the hook load (kept as map attrs).

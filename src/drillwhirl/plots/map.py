@@ -22,6 +22,7 @@ from matplotlib.patches import Patch
 
 from ..map.analysis import coexistence
 from ..regime.classify import BACKWARD, CODES, DESCRIPTIONS
+from ..units import to_si
 
 REGIME_COLOURS = {
     -1: "#bdbdbd",   # undetermined
@@ -31,6 +32,7 @@ REGIME_COLOURS = {
     3: "#d7301f",    # backward rolling
     4: "#7f0000",    # backward slipping
     5: "#6a51a3",    # stick-slip
+    6: "#9ecae1",    # lying on the low side
 }
 
 
@@ -49,12 +51,24 @@ def _edges(v: np.ndarray) -> np.ndarray:
     return np.concatenate([[v[0] - (mid[0] - v[0])], mid, [v[-1] + (v[-1] - mid[-1])]])
 
 
+def _drillers(ds) -> bool:
+    """Driller's units (rpm, klbf) for BHA maps; the paper's maps stay in Hz and N."""
+    return ds.attrs.get("case_kind") == "bha"
+
+
+def _speed_axis(ds) -> tuple[float, str]:
+    """(scale from Hz, label) of the rotary-speed axis: a display choice (Datasets stay SI)."""
+    return (60.0, "rotary speed (rpm)") if _drillers(ds) else (1.0, "rotary speed (Hz)")
+
+
 def _param_axis(ds):
     p = ds.attrs["parameter"]
     vals = ds[p].values.astype(float)
     units = ds[p].attrs.get("units", "")
     scale, label_units = 1.0, units
-    if units == "N" and np.nanmax(np.abs(vals)) >= 1e5:
+    if units == "N" and _drillers(ds):
+        scale, label_units = 1.0 / to_si("1 klbf", "N", "klbf"), "klbf"
+    elif units == "N" and np.nanmax(np.abs(vals)) >= 1e5:
         scale, label_units = 1e-6, "MN"
     elif units == "N" and np.nanmax(np.abs(vals)) >= 1e2:
         scale, label_units = 1e-3, "kN"
@@ -87,11 +101,31 @@ def _outline(ax, xs_e, ys_e, safe: np.ndarray, **kw) -> None:
                 ax.plot([x0, x1], [y1, y1], **kw)
 
 
-def _guides(ax, ds, p, yvals, xs_e, ys_e) -> None:
-    """Natural-frequency lines f = f_n(parameter) and the rolling limit f_1 δ/R."""
+def _critical(ax, ds, p, yvals, xscale) -> None:
+    """The critical speeds of the critical-speed analysis (BHA maps): one line per mode."""
+    if "critical_speed_hz" not in ds or yvals.size < 1:
+        return
+    c = ds["critical_speed_hz"].transpose(p, "critical_line").values * xscale
+    labels = str(ds.attrs.get("critical_line_labels", "")).split("; ")
+    y = yvals if yvals.size > 1 else np.array([yvals[0] * 0.95, yvals[0] * 1.05])
+    for k in range(c.shape[1]):
+        ck = c[:, k] if yvals.size > 1 else np.repeat(c[:, k], 2)
+        tors = k < len(labels) and labels[k].startswith("torsional")
+        ax.plot(ck, y, color="w", lw=2.2)
+        ax.plot(ck, y, color="#6a51a3" if tors else "#08519c", lw=1.1, ls="-." if tors else "-")
+
+
+def _guides(ax, ds, p, yvals, xs_e, ys_e, xscale: float = 1.0) -> None:
+    """Natural-frequency lines f = f_n(parameter), the rolling limit f_1 δ/R and, on BHA
+    maps, the critical speeds of the critical-speed analysis."""
     if "lateral_mode_hz" not in ds:
         return
-    f = ds["lateral_mode_hz"].transpose(p, "mode").values
+    _critical(ax, ds, p, yvals, xscale)
+    if _drillers(ds):              # the chain's own frequencies would hide the critical-speed lines
+        ax.set_xlim(xs_e[0], xs_e[-1])
+        ax.set_ylim(ys_e[0], ys_e[-1])
+        return
+    f = ds["lateral_mode_hz"].transpose(p, "mode").values * xscale
     xlo, xhi = xs_e[0], xs_e[-1]
     y = yvals
     if y.size == 1:
@@ -125,29 +159,35 @@ def _title(ds) -> str:
 
 def _regime_panel(ax, ds, codes, label):
     p, yv, _, ylabel = _param_axis(ds)
-    xs = ds["speed"].values
+    xscale, xlabel = _speed_axis(ds)
+    xs = ds["speed"].values * xscale
     xs_e, ys_e = _edges(xs), _edges(yv)
     cmap, norm = _regime_cmap()
     ax.pcolormesh(xs_e, ys_e, codes.T, cmap=cmap, norm=norm)
-    _guides(ax, ds, p, yv, xs_e, ys_e)
+    _guides(ax, ds, p, yv, xs_e, ys_e, xscale)
     _outline(ax, xs_e, ys_e, ds["safe"].transpose("speed", p).values.astype(bool))
     if "predicted_worst_regime" in ds and "regime" in ds:      # theory beside the simulated cells
         pred_bw = np.isin(ds["predicted_worst_regime"].transpose("speed", p).values, BACKWARD)
         _outline(ax, xs_e, ys_e, pred_bw, color="#00bcd4", lw=1.4, ls="--")
     ax.set_title(label, fontsize=9)
-    ax.set_xlabel("rotary speed (Hz)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
 
 
-def _legend(fig, codes_present, predicted: bool = False):
+def _legend(fig, codes_present, predicted: bool = False, critical: bool = False):
     handles = [Patch(facecolor=REGIME_COLOURS[c], edgecolor="0.4", label=DESCRIPTIONS[c]) for c in CODES
                if c in codes_present]
     handles.append(plt.Line2D([], [], color="k", lw=2, label="safe window (no backward whirl at any disc)"))
     if predicted:
         handles.append(plt.Line2D([], [], color="#00bcd4", lw=1.4, ls="--",
                                   label="backward whirl predicted by theory (drillwhirl predict)"))
-    handles.append(plt.Line2D([], [], color="k", ls="--", lw=0.8, label="lateral natural frequency f_n"))
-    handles.append(plt.Line2D([], [], color="k", ls=":", lw=1.0, label="f_1 δ/R (rolling whirl at f_1)"))
+    if critical:
+        handles.append(plt.Line2D([], [], color="#08519c", lw=1.1, label="critical speed, lateral 1x (critical-speed "
+                                  "analysis, stabilisers as supports)"))
+        handles.append(plt.Line2D([], [], color="#6a51a3", lw=1.1, ls="-.", label="critical speed, torsional 1x"))
+    else:
+        handles.append(plt.Line2D([], [], color="k", ls="--", lw=0.8, label="lateral natural frequency f_n"))
+        handles.append(plt.Line2D([], [], color="k", ls=":", lw=1.0, label="f_1 δ/R (rolling whirl at f_1)"))
     fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False, bbox_to_anchor=(0.5, 0.0))
 
 
@@ -166,7 +206,7 @@ def plot_regimes(ds, path: Path) -> Path:
     for ax in list(axes.flat)[npan:]:
         ax.set_visible(False)
     _legend(fig, set(np.unique(reg).tolist()) | set(np.unique(ds["worst_regime"].values).tolist()),
-            "predicted_worst_regime" in ds)
+            "predicted_worst_regime" in ds, "critical_speed_hz" in ds)
     fig.suptitle(f"Whirl regimes and the safe operating window — {_title(ds)}", y=1.0)
     fig.tight_layout(rect=(0, 0.75 / fig.get_size_inches()[1], 1, 0.97))
     return _save(fig, path)
@@ -174,10 +214,11 @@ def plot_regimes(ds, path: Path) -> Path:
 
 def plot_quantities(ds, path: Path) -> Path:
     p, yv, _, ylabel = _param_axis(ds)
-    xs = ds["speed"].values
+    xscale, xlabel = _speed_axis(ds)
+    xs = ds["speed"].values * xscale
     xs_e, ys_e = _edges(xs), _edges(yv)
     safe = ds["safe"].transpose("speed", p).values.astype(bool)
-    sp = xs[:, None, None]
+    sp = ds["speed"].values[:, None, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         ratio = np.nanmin(ds["whirl_hz"].transpose("speed", p, "disc").values / sp, axis=2)
     panels = [
@@ -196,10 +237,10 @@ def plot_quantities(ds, path: Path) -> Path:
             kw = {"vmin": lim[0], "vmax": lim[1]}
         pc = ax.pcolormesh(xs_e, ys_e, val.T, cmap=cmap, **kw)
         fig.colorbar(pc, ax=ax)
-        _guides(ax, ds, p, yv, xs_e, ys_e)
+        _guides(ax, ds, p, yv, xs_e, ys_e, xscale)
         _outline(ax, xs_e, ys_e, safe, color="c", lw=1.6)
         ax.set_title(label, fontsize=9)
-        ax.set_xlabel("rotary speed (Hz)")
+        ax.set_xlabel(xlabel)
         ax.set_ylabel(ylabel)
     fig.suptitle(f"Map quantities (cyan: safe window) — {_title(ds)}")
     fig.tight_layout()
@@ -235,7 +276,8 @@ def plot_map_pair(a, b, outdir: Path, name: str = "map_hysteresis.png") -> Path:
     first does not (hysteresis: the two states coexist there)."""
     c = coexistence(a, b)
     p, yv, _, ylabel = _param_axis(a)
-    xs = a["speed"].values
+    xscale, xlabel = _speed_axis(a)
+    xs = a["speed"].values * xscale
     xs_e, ys_e = _edges(xs), _edges(yv)
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.4), squeeze=False)
     for ax, ds in zip(axes[0, :2], (a, b)):
@@ -244,9 +286,9 @@ def plot_map_pair(a, b, outdir: Path, name: str = "map_hysteresis.png") -> Path:
     ax = axes[0, 2]
     h = c["hysteresis"].transpose("speed", p).values
     ax.pcolormesh(xs_e, ys_e, h.T, cmap=ListedColormap(["#f0f0f0", "#d7301f"]), vmin=0, vmax=1)
-    _guides(ax, a, p, yv, xs_e, ys_e)
+    _guides(ax, a, p, yv, xs_e, ys_e, xscale)
     ax.set_title(f"backward whirl only from the {b.attrs.get('initial')} start (coexisting states)", fontsize=9)
-    ax.set_xlabel("rotary speed (Hz)")
+    ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     codes = set(np.unique(a["worst_regime"].values).tolist()) | set(np.unique(b["worst_regime"].values).tolist())
     _legend(fig, codes)

@@ -8,7 +8,9 @@ Products (all from the presets, nothing typed by hand):
 * Fig. 8–10 — string frequencies against hook load, axial force, first mode shapes;
 * Fig. 11 — the five-stabiliser sweep;
 * the driller's operating map (rotary speed × hook load, five stabilisers) and the
-  two-disc hysteresis map (rotary speed × unbalance from rest and from backward whirl).
+  two-disc hysteresis map (rotary speed × unbalance from rest and from backward whirl);
+* an extension beyond the paper: the two-disc model in an inclined hole (rotary speed ×
+  inclination from backward whirl, coarse) against the static force-balance bound.
 
 The sweeps and the map cells are independent, so they share one Dask cluster of worker
 processes: the sweeps are submitted first, the map cells queue behind them and fill the
@@ -33,11 +35,16 @@ from ..netcdf import open_dataset, write_dataset
 from ..plots import plot_dataset
 from ..plots.map import plot_map_pair
 from ..study import SweepJob, case_chain, run_sweep_job
+from ..theory import static_gravity_bound_deg
 from . import claims as C
+from .incline_claims import inclination_claims
 from .render import html_page, markdown
 
 FULL_STEP = 0.0016
 QUICK_FACTOR = 8
+#: The coarse inclination map of the report (the full study: benchmarks/inclination_study.py).
+INCLINE_SPEEDS = (0.1, 0.2, 0.3)
+INCLINE_DEGREES = (0.0, 0.5, 1.0, 1.5, 2.0)
 
 
 def _two_disc_jobs(data: Path, quick: bool) -> list[SweepJob]:
@@ -85,6 +92,9 @@ def _map_specs(quick: bool) -> dict:
         "map_two_disc_rest": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb),
         "map_two_disc_backward": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb,
                                          initial="backward-whirl"),
+        # extension beyond the paper: gravity in an inclined hole (docs/inclination.md)
+        "map_two_disc_inclination": MapSpec(case=two, speeds_hz=INCLINE_SPEEDS, parameter="inclination",
+                                            values=INCLINE_DEGREES, initial="backward-whirl"),
     }
 
 
@@ -181,6 +191,11 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         claims += C.string_claims(string_sweeps, smodes)
     claims += C.map_claims(maps_r["map_string"], maps_r["map_two_disc_rest"], maps_r["map_two_disc_backward"],
                            modes["lateral_hz"][0])
+    inc = maps_r["map_two_disc_inclination"]
+    claims += inclination_claims(inc, static_gravity_bound_deg(case.chain, inc["speed"].values, case.weights_n))
+    for p in plot_dataset(inc, figs / "map_two_disc_inclination"):
+        figure_list.append((f"Extension: two-disc map, speed × inclination, from backward whirl: "
+                            f"{p.stem.replace('_', ' ')}", p))
 
     # --- report ----------------------------------------------------------------------
     wall = time.perf_counter() - t0

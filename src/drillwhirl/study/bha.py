@@ -4,8 +4,9 @@ contact stations (the whirl model of an inclined hole).
 1. **Statics** (:func:`drillwhirl.statics.solve_state`): the beam-column with wall contact
    at the weight on bit, in the inclined hole, with the axial-force profile
    :math:`N(z) = -\mathrm{WOB} + \cos\alpha\,W_b(z)` of the buoyed weight.
-2. **Stations** (:func:`bha_stations`): the middle node of every stabiliser, plus every
-   node above the bit that the statics put on the wall (at any of the operating points of a
+2. **Stations** (:func:`bha_stations`): the middle node of every stabiliser (which also
+   stands for its blades' end nodes on the wall), plus every node above the bit that the
+   statics put on the wall (at any of the operating points of a
    map, so that all cells of a map share one chain layout); nodes closer than
    :data:`MERGE_M` (1 m) to a neighbour are merged into one station (a stabiliser wins,
    else the node with the largest wall force).  Chain order: top first (disc 1 nearest the
@@ -166,6 +167,14 @@ def bha_stations(states: Sequence[StaticState], merge_m: float = MERGE_M,
         wall = s.wall_contact_nodes
         cand |= set(wall.tolist())
         force[wall] = np.maximum(force[wall], np.abs(s.node_force[wall]))
+    # a stabiliser touches the wall over its blades: its end nodes are the stabiliser's station
+    mid = {int(beam.node_joint[i]): int(i) for i in beam.stabiliser_nodes}
+    for i in list(cand):
+        j = int(beam.node_joint[i])
+        if j in mid and i != mid[j]:
+            cand.discard(i)
+            cand.add(mid[j])
+            force[mid[j]] = max(force[mid[j]], force[i])
     top = beam.n_nodes - 1
     cand -= set(beam.bit_nodes.tolist())
     if beam.bha.model.top != "free":
