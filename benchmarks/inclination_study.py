@@ -30,7 +30,7 @@ from drillwhirl.plots import plot_dataset
 from drillwhirl.plots.map import plot_map_pair
 from drillwhirl.regime.classify import NAMES, regime_counts
 from drillwhirl.report.incline_claims import inclination_claims, inclination_edges
-from drillwhirl.theory import rolling_wall_force_n, static_gravity_bound_deg
+from drillwhirl.theory import friction_gravity_bound_deg, rolling_wall_force_n, static_gravity_bound_deg
 
 SPEEDS = tuple(np.round(np.arange(0.06, 0.3201, 0.02), 4))
 INCLINATIONS = tuple(np.round(np.arange(0.0, 3.001, 0.25), 4))
@@ -53,6 +53,7 @@ def two_disc(out: Path, client) -> dict:
     bound = static_gravity_bound_deg(case.chain, SPEEDS, case.weights_n)
     res["edges"] = inclination_edges(bw)
     res["static_bound_deg"] = bound.tolist()
+    res["friction_bound_deg"] = friction_gravity_bound_deg(case.chain, SPEEDS, case.weights_n).tolist()
     res["rolling_wall_force_n"] = rolling_wall_force_n(case.chain, SPEEDS).min(axis=1).tolist()
     res["weight_n"] = case.weights_n.tolist()
     res["claims"] = [c.as_dict() for c in inclination_claims(bw, bound)]
@@ -86,11 +87,11 @@ def bha(out: Path, client) -> dict:
 def markdown(res: dict) -> str:
     td = res["two_disc"]
     e = td["edges"]
-    lines = ["| speed (Hz) | static bound (°) | mean rolling wall force (N) | measured edge (°) | first inclination "
-             "without backward whirl (°) |", "|---:|---:|---:|---:|---:|"]
-    for f, b, n, a, nx in zip(e["speed_hz"], td["static_bound_deg"], td["rolling_wall_force_n"], e["edge_deg"],
-                              e["next_deg"]):
-        lines.append(f"| {f:.2f} | {b:.2f} | {n:.3f} | {'–' if not np.isfinite(a) else f'{a:.2f}'} | "
+    lines = ["| speed (Hz) | mean rolling wall force N̄ (N) | static bound (°) | friction estimate (°) | measured "
+             "edge (°) | first inclination without backward whirl (°) |", "|---:|---:|---:|---:|---:|---:|"]
+    for f, b, fb, n, a, nx in zip(e["speed_hz"], td["static_bound_deg"], td["friction_bound_deg"],
+                                  td["rolling_wall_force_n"], e["edge_deg"], e["next_deg"]):
+        lines.append(f"| {f:.2f} | {n:.3f} | {b:.2f} | {fb:.2f} | {'–' if not np.isfinite(a) else f'{a:.2f}'} | "
                      f"{'–' if not np.isfinite(nx) else f'{nx:.2f}'} |")
     lines += ["", "backward cells per inclination: " + str(e["backward_cells_per_inclination"]), ""]
     for c in td["claims"]:

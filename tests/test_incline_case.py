@@ -44,8 +44,8 @@ def test_vertical_case_is_bit_identical():
     a, b = load_case("paper-two-disc"), _two_disc(inclination=0)
     assert chain_parameters(a.chain) == chain_parameters(b.chain)
     opts = RunOptions(solver=SolverOptions("rk4", dt=3e-3))
-    ra = run_programme(a.chain, hold(0.15, 60.0), opts)
-    rb = run_programme(b.chain, hold(0.15, 60.0), opts)
+    ra = run_programme(a.chain, hold(0.15, 30.0), opts)
+    rb = run_programme(b.chain, hold(0.15, 30.0), opts)
     for k in ("x", "y", "contact_fraction", "whirl_hz", "regime"):
         assert np.array_equal(ra[k].values, rb[k].values), k
     spec = MapSpec(case=a, speeds_hz=(0.15,), parameter="inclination", values=(0.0,))

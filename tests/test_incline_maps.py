@@ -38,7 +38,7 @@ def test_bha_map_in_drillers_units_with_critical_speeds(tmp_path):
     """A BHA case over inclination: one station layout for every value, the critical-speed
     lines of the critical-speed analysis, Datasets in SI, figures in rpm."""
     case = load_case("bha-12.25in-tangent")
-    ds = run_map(MapSpec(case=case, speeds_hz=(1.0,), parameter="inclination", values=(20.0, 30.0), dwell_s=1.0),
+    ds = run_map(MapSpec(case=case, speeds_hz=(2.0,), parameter="inclination", values=(20.0, 30.0), dwell_s=1.0),
                  serial=True)
     assert ds.attrs["case_kind"] == "bha" and ds["speed"].attrs["units"] == "Hz"
     assert ds["inclination"].attrs["units"] == "deg" and ds["status"].values.min() == 0

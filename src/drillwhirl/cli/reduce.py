@@ -64,7 +64,7 @@ def reduction_summary(case_name: str, hook_load: str | None = None, stabilisers:
                              "nothing for a BHA case (its stations follow from its statics)")
         return bha_reduction_summary(case, excite_mode)
     if case.kind != "string":
-        raise InputError("CASE", case_name, "a drill-string or BHA case, e.g. paper-drillstring, bha-8.5in-vertical")
+        raise InputError("CASE", case_name, "a drill-string case (with a [string] table) or a BHA case, e.g. paper-drillstring, bha-8.5in-vertical")
     h = None if hook_load is None else parse_quantity(hook_load, "force", "--hook-load")
     if stabilisers is not None and stabilisers < 1:
         raise InputError("--stabilisers", stabilisers, "an integer >= 1")

@@ -14,9 +14,10 @@ Layering: this package imports only numpy, scipy, xarray, :mod:`drillwhirl.error
 docs/theory.md for the derivation.
 """
 from .branches import branches
-from .gravity import rolling_wall_force_n, static_gravity_bound_deg
+from .gravity import friction_gravity_bound_deg, rolling_wall_force_n, static_gravity_bound_deg
 from .predict import METHOD, kinematic_floor_hz, predict
 from .screen import ScreenCriteria, agreement, predict_map, predicted_regime
 
 __all__ = ["predict", "branches", "predicted_regime", "predict_map", "ScreenCriteria", "agreement", "METHOD",
-           "kinematic_floor_hz", "rolling_wall_force_n", "static_gravity_bound_deg"]
+           "kinematic_floor_hz", "rolling_wall_force_n", "static_gravity_bound_deg",
+           "friction_gravity_bound_deg"]

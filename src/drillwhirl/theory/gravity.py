@@ -26,6 +26,20 @@ upper bound only: the weight pushes the orbit once per whirl, the orbit's radius
 speed swing, and the rolling orbit can lose the wall well before the mean normal force
 reaches zero (docs/inclination.md).  For Table 1 (M̃ = 1.05 kg, R/δ = 5, (Kδ)_i = 0.01 N,
 W = 10.3 N) at 0.3 Hz: 5.1°.
+
+**Rolling needs friction, not only contact.**  To keep rolling at a steady orbit speed,
+friction must also carry the weight's tangential component round the orbit,
+:math:`W\sin\alpha\,|\sin\theta| \le \mu_d N(\theta)` with
+:math:`N(\theta) = \bar N - W\sin\alpha\cos\theta` (θ from the low side).  The worst
+angle gives :math:`W\sin\alpha\,\sqrt{1 + \mu_d^2} \le \mu_d \bar N`:
+
+.. math::
+
+    \sin\alpha_f = \frac{\mu_d}{\sqrt{1 + \mu_d^2}}\,\sin\alpha_b ,
+
+0.29 × the static value for μ_d = 0.3 (:func:`friction_gravity_bound_deg`; 1.47° at
+0.3 Hz for Table 1).  It is an estimate, not a bound: it leaves out the orbit's forced
+swing once per whirl and the tanh law's partial friction in rolling.
 """
 from __future__ import annotations
 
@@ -35,7 +49,7 @@ import numpy as np
 
 from ..model.chain import DiscChain
 
-__all__ = ["static_gravity_bound_deg", "rolling_wall_force_n"]
+__all__ = ["static_gravity_bound_deg", "friction_gravity_bound_deg", "rolling_wall_force_n"]
 
 
 def rolling_wall_force_n(chain: DiscChain, speeds_hz) -> np.ndarray:
@@ -54,4 +68,12 @@ def static_gravity_bound_deg(chain: DiscChain, speeds_hz, weights_n) -> np.ndarr
     n = rolling_wall_force_n(chain, speeds_hz)
     w = np.asarray(weights_n, float)
     s = np.min(n / w, axis=1)
+    return np.degrees(np.arcsin(np.clip(s, 0.0, 1.0)))
+
+
+def friction_gravity_bound_deg(chain: DiscChain, speeds_hz, weights_n) -> np.ndarray:
+    """The inclination [deg] above which friction can no longer carry the weight's
+    tangential component round a rolling orbit, per speed (see the module docstring)."""
+    mu = float(chain.contact.friction)
+    s = np.sin(np.radians(static_gravity_bound_deg(chain, speeds_hz, weights_n))) * mu / np.sqrt(1.0 + mu * mu)
     return np.degrees(np.arcsin(np.clip(s, 0.0, 1.0)))
