@@ -1,6 +1,7 @@
 """What a map computes: the grid, the chain of every parameter value and the cell tasks.
 
-Default dwell (:func:`default_dwell_s`): ``max(1000 s, 20 / f_min)``.  The analysed second
+Default dwell (:func:`default_dwell_s`): ``max(1000 s, 20 / f_min)`` (BHA cases:
+``max(15 s, 10 / f_min)``).  The analysed second
 half then (a) starts after ≥ 5 lateral damping times 2(M+m)/c of the paper's two-disc
 model (105 s), and (b) resolves the synchronous line of the slowest cell: the spectrum
 resolution (:meth:`~drillwhirl.spectrum.averaged.SpectrumOptions.resolution_hz`, 5/dwell
@@ -28,24 +29,36 @@ from ..study.sweep import case_chain
 from ..sweep.options import RunOptions
 from .budget import QUIET_CELLS, check_map, estimate_map
 from .cells import CellTask, make_task
+from .incline import bha_map_chains, inclined_chains
 from .params import MapParameter, get_parameter
 
 #: The start of every cell unless the map says otherwise: the ``[run] initial`` default.
 INITIAL_DEFAULT = get_option(RunOptions, "initial").default
 
-__all__ = ["INITIAL_DEFAULT", "MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
+__all__ = ["BHA_MIN_DWELL_S", "INITIAL_DEFAULT", "MIN_DWELL_S", "MapSpec", "build_tasks", "default_dwell_s", "map_chains"]
 
 MIN_DWELL_S = 1000.0
+#: Floor of the default dwell of a BHA map: its stations' damping ratio 0.05 at their
+#: frequencies of 1-100 Hz damps a transient in seconds (the 1000 s floor is five damping
+#: times of the paper's two-disc model); the 20 / f_min rule still resolves the slowest spin.
+BHA_MIN_DWELL_S = 15.0
+#: A BHA map's regimes come from time-domain reductions (contact fraction, mean orbital
+#: rate, slip, spin), not from spectra: its slowest spin line is kept 2 resolutions from
+#: 0 Hz (10 / f_min: 15 s at 40 rpm) instead of 4.
+BHA_RESOLVED_LINES = 2.0
 RESOLVED_LINES = 4.0          # synchronous line ≥ this many resolutions away from 0 Hz
 
 
-def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None) -> float:
-    """The default dwell of a map cell [s]: ``max(1000 s, 20 / min(speed))`` (see module doc)."""
+def default_dwell_s(speeds_hz, spectrum: SpectrumOptions | None = None, min_dwell_s: float = MIN_DWELL_S,
+                    lines: float = None) -> float:
+    """The default dwell of a map cell [s]: ``max(min_dwell_s, c · lines / min(speed))``
+    (see module doc; 1000 s and 4 lines, 20 / f_min; BHA cases :data:`BHA_MIN_DWELL_S` and
+    :data:`BHA_RESOLVED_LINES`, 10 / f_min)."""
     sp = spectrum or SpectrumOptions()
     fmin = float(np.min(speeds_hz))
     # resolution_hz(T) = c / T  ->  T = c * RESOLVED_LINES / fmin
     c = sp.resolution_hz(1.0)
-    return float(max(MIN_DWELL_S, c * RESOLVED_LINES / fmin))
+    return float(max(min_dwell_s, c * (RESOLVED_LINES if lines is None else lines) / fmin))
 
 
 @dataclass(frozen=True)
@@ -80,9 +93,11 @@ class MapSpec:
         None keeps the case's value).
     thresholds : RegimeThresholds
         Classifier thresholds.
-    predict : bool
+    predict : bool, optional
         Add the regimes predicted by theory (:mod:`drillwhirl.map.predicted`) beside the
-        simulated ones.
+        simulated ones.  Default: yes, except for BHA cases (the theory's screening is
+        validated on the paper's chains, not on a buckled, wall-held BHA chain with
+        near-gauge stabilisers, and costs minutes for a dozen stations).
     """
 
     case: Case
@@ -97,7 +112,12 @@ class MapSpec:
     excite_mode: int | None = None
     run: dict = field(default_factory=dict)
     thresholds: RegimeThresholds = field(default_factory=RegimeThresholds)
-    predict: bool = True
+    predict: bool | None = None
+
+    @property
+    def predicts(self) -> bool:
+        """Whether the simulated map gets the theory's predictions (see ``predict``)."""
+        return self.case.kind != "bha" if self.predict is None else bool(self.predict)
 
     @property
     def param(self) -> MapParameter:
@@ -111,6 +131,8 @@ class MapSpec:
         """The dwell of every cell [s] (given, or :func:`default_dwell_s` for the case's spectrum options)."""
         if self.dwell_s is not None:
             return float(self.dwell_s)
+        if self.case.kind == "bha":
+            return default_dwell_s(self.speeds_hz, self.run_options().spectrum, BHA_MIN_DWELL_S, BHA_RESOLVED_LINES)
         return default_dwell_s(self.speeds_hz, self.run_options().spectrum)
 
 
@@ -131,7 +153,12 @@ def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
     p = spec.param
     if p.string_only and case.kind != "string":
         raise InputError("--hook-loads", list(spec.values), f"a hook load needs a drill-string case; {case.name} is a "
-                                                             "disc chain (use --param NAME=... instead)")
+                                                             f"{case.kind} case (use --param NAME=... instead)")
+    if p.bha_only and case.kind != "bha":
+        raise InputError("--weights-on-bit", list(spec.values), f"a weight on bit needs a BHA case; {case.name} is a "
+                                                                f"{case.kind} case")
+    if case.kind == "bha" and p.name in ("weight_on_bit", "inclination"):
+        return bha_map_chains(spec)
     chains, per = [], []
     if p.name == "hook_load":
         for v in spec.values:
@@ -141,7 +168,8 @@ def map_chains(spec: MapSpec) -> tuple[list[DiscChain], dict, dict]:
     else:
         hook = spec.hook_load_n if spec.hook_load_n is not None else getattr(case, "hook_load_n", None)
         base, a = case_chain(case, spec.excite_mode, hook if case.kind == "string" else None, spec.stabilisers)
-        chains = [p.apply(base, float(v)) for v in spec.values]
+        chains = inclined_chains(case, base, spec.values) if p.name == "inclination" else \
+            [p.apply(base, float(v)) for v in spec.values]
         per = [a] * len(chains)
     n = {c.n for c in chains}
     if len(n) != 1:
@@ -186,7 +214,7 @@ def build_tasks(spec: MapSpec, *, workers: int = 1, cells=None, log: Callable[[s
         raise InputError("--speeds", speeds.tolist(), "speeds > 0 Hz")
     if len(spec.values) == 0:
         raise InputError("--param", spec.parameter, "at least one value")
-    values_field = "--hook-loads" if spec.parameter == "hook_load" else "--param"
+    values_field = {"hook_load": "--hook-loads", "weight_on_bit": "--weights-on-bit"}.get(spec.parameter, "--param")
     for v in spec.values:
         spec.param.check(float(v), values_field)
     dwell = spec.dwell()

@@ -8,7 +8,9 @@ Products (all from the presets, nothing typed by hand):
 * Fig. 8–10 — string frequencies against hook load, axial force, first mode shapes;
 * Fig. 11 — the five-stabiliser sweep;
 * the driller's operating map (rotary speed × hook load, five stabilisers) and the
-  two-disc hysteresis map (rotary speed × unbalance from rest and from backward whirl).
+  two-disc hysteresis map (rotary speed × unbalance from rest and from backward whirl);
+* an extension beyond the paper: the two-disc model in an inclined hole (rotary speed ×
+  inclination from backward whirl, coarse) against the static force-balance bound.
 
 The sweeps and the map cells are independent, so they share one Dask cluster of worker
 processes: the sweeps are submitted first, the map cells queue behind them and fill the
@@ -33,10 +35,14 @@ from ..netcdf import open_dataset, write_dataset
 from ..plots import plot_dataset
 from ..plots.map import plot_map_pair
 from ..study import SweepJob, run_sweep_job
+from .claims_incline import with_static_bound
 from .paper import MODE1_PROGRAMME, MODE2_PROGRAMME
 from .write import write_report
 
 QUICK_FACTOR = 8
+#: The coarse inclination map of the report (the full study: benchmarks/inclination_study.py).
+INCLINE_SPEEDS = (0.1, 0.2, 0.3)
+INCLINE_DEGREES = (0.0, 0.5, 1.0, 1.5, 2.0)
 
 
 def _two_disc_jobs(data: Path, quick: bool) -> list[SweepJob]:
@@ -88,6 +94,9 @@ def _map_specs(quick: bool) -> dict:
         "map_two_disc_rest": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb),
         "map_two_disc_backward": MapSpec(case=two, speeds_hz=speeds2, parameter="unbalance", values=unb,
                                          initial="backward-whirl"),
+        # extension beyond the paper: gravity in an inclined hole (docs/inclination.md)
+        "map_two_disc_inclination": MapSpec(case=two, speeds_hz=INCLINE_SPEEDS, parameter="inclination",
+                                            values=INCLINE_DEGREES, initial="backward-whirl"),
     }
 
 
@@ -119,6 +128,8 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         for name, spec in _map_specs(quick).items():
             t1 = time.perf_counter()
             mds = run_map(spec, client=client, progress=progress)
+            if spec.parameter == "inclination":
+                mds = with_static_bound(mds, spec.case)
             write_dataset(mds, data / f"{name}.nc")
             maps[name] = mds
             map_wall[name] = time.perf_counter() - t1
@@ -165,6 +176,11 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         figure_list.append((f"Driller's operating map (speed × hook load): {p.stem.replace('_', ' ')}", p))
     p = plot_map_pair(maps_r["map_two_disc_rest"], maps_r["map_two_disc_backward"], figs / "map_two_disc")
     figure_list.append(("Two-disc map, speed × unbalance, from rest and from backward whirl (hysteresis)", p))
+
+    inc = maps_r["map_two_disc_inclination"]
+    for p in plot_dataset(inc, figs / "map_two_disc_inclination"):
+        figure_list.append((f"Extension: two-disc map, speed × inclination, from backward whirl: "
+                            f"{p.stem.replace('_', ' ')}", p))
 
     # --- claims and report, from the files in data/ -------------------------------------
     claims = write_report(out, quick=quick, runs=summaries, run_warnings=run_warnings, figures=figure_list,

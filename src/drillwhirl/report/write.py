@@ -9,7 +9,8 @@ can be driven by small synthetic Datasets.
 
 Files read (absent ones leave their claims out, or mark them not checkable):
 ``two_disc_mode1.nc``, ``two_disc_mode2.nc``, ``two_disc_mode2_low.nc``, ``string_mode*.nc``,
-``beam.nc``, ``map_string.nc``, ``map_two_disc_rest.nc``, ``map_two_disc_backward.nc`` and
+``beam.nc``, ``map_string.nc``, ``map_two_disc_rest.nc``, ``map_two_disc_backward.nc``,
+``map_two_disc_inclination.nc`` (with its static bound) and
 ``table2_modes.json``.
 """
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 
 from ..netcdf import open_dataset
 from . import claims as C
+from .claims_incline import BOUND_VAR, inclination_claims
 from .notes import data_notes
 from .render import html_page, markdown
 
@@ -59,6 +61,9 @@ def build_claims(data: Path) -> tuple[list, dict]:
     maps = {k: _open(data / f"{k}.nc") for k in ("map_string", "map_two_disc_rest", "map_two_disc_backward")}
     if all(v is not None for v in maps.values()):
         claims += C.map_claims(maps["map_string"], maps["map_two_disc_rest"], maps["map_two_disc_backward"])
+    inc = _open(data / "map_two_disc_inclination.nc")
+    if inc is not None and BOUND_VAR in inc:
+        claims += inclination_claims(inc, inc[BOUND_VAR].values)
     return claims, summaries
 
 
