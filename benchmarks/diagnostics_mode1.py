@@ -12,7 +12,6 @@ import argparse
 import json
 import math
 
-import numpy as np
 
 
 def main(argv=None) -> int:

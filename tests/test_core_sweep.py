@@ -3,10 +3,8 @@
 Uses the session's coarse mode-1 run-up/run-down (conftest ``mode1_updown``), which has
 impacts (the jump) and sustained rolling contact.
 """
-import math
 
 import numpy as np
-import pytest
 import xarray as xr
 from click.testing import CliRunner
 

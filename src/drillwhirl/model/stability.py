@@ -55,7 +55,6 @@ def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
     lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(mt), eigvals_only=True).max())))
     tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
     R = np.asarray(chain.radius, float)
-    d = np.asarray(chain.clearance, float)
     rho = rolling_radius(chain, max_speed_hz)
     whirl_hz = max_speed_hz * float(np.max(R / rho))
     if chain.contact.enabled:

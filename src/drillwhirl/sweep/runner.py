@@ -112,7 +112,6 @@ def run_programme(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOp
         for k in range(state.next_step, len(steps)):
             st = steps[k]
             om = TWO_PI * st.speed_hz
-            alpha = TWO_PI * st.acceleration_hz_per_s
             u = state.u.copy()
             segments, impulse = _segments(st, prev_end_omega, fs)
             if impulse:

@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..model.chain import DiscChain
-from ._access import lateral_frequencies_hz, lateral_shapes
+from ._access import lateral_shapes
 from .frame import rotating_rhs
 from .params import ChainArrays
 from .perturbation import stability_and_modulation

@@ -165,7 +165,6 @@ def solve_steady(p0: ChainArrays, omega_w: np.ndarray, U0: np.ndarray, contact: 
 
     Returns the solution U (B, 2N) and a bool (B,) that is True where Newton converged:
     scaled step < ``tol`` and residual below 1e-9 of the centripetal force scale M̃ω²δ."""
-    n = p0.n
     contact = np.asarray(contact, dtype=bool) & p0.wall[:, None]
     V = _to_polar(p0, U0, contact, ref)
     fsc = p0.Mt * (omega_w[:, None] ** 2) * p0.delta
