@@ -191,6 +191,9 @@ def _n_disc(spec: MapSpec) -> int:
     case = spec.case
     if case.kind == "string":
         return int(spec.stabilisers) if spec.stabilisers is not None else int(case.stabilisers.n)
+    if case.kind == "bha":      # an upper estimate before the statics: stabilisers, spans, wall points
+        n_stab = sum(c.kind == "stabiliser" for c in case.bha.components)
+        return 2 * (n_stab + int(math.ceil(case.bha.length / case.bha_whirl.max_station_spacing_m)) + 1)
     return int(case.chain.n)
 
 
