@@ -13,6 +13,7 @@ with the cells where they differ (coexisting states, hysteresis).
 """
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -219,13 +220,19 @@ def plot_quantities(ds, path: Path) -> Path:
     xs_e, ys_e = _edges(xs), _edges(yv)
     safe = ds["safe"].transpose("speed", p).values.astype(bool)
     sp = ds["speed"].values[:, None, None]
-    with np.errstate(invalid="ignore", divide="ignore"):
+    def largest(name):      # a diverged cell is all-NaN over its discs: NaN, drawn blank
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            return np.nanmax(ds[name].transpose("speed", p, "disc").values, axis=2)
+
+    with np.errstate(invalid="ignore", divide="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
         ratio = np.nanmin(ds["whirl_hz"].transpose("speed", p, "disc").values / sp, axis=2)
     panels = [
         ("whirl frequency / speed (most backward disc)", ratio, "RdBu", None),
-        ("contact fraction (largest over the discs)", np.nanmax(ds["contact_fraction"].transpose("speed", p, "disc").values, axis=2), "viridis", (0, 1)),
-        ("peak wall force (N, largest over the discs)", np.nanmax(ds["max_normal_force_n"].transpose("speed", p, "disc").values, axis=2), "magma", None),
-        ("bending severity 2πa|f_w − f_s| (m/s, largest)", np.nanmax(ds["bending_severity_m_per_s"].transpose("speed", p, "disc").values, axis=2), "inferno", None),
+        ("contact fraction (largest over the discs)", largest("contact_fraction"), "viridis", (0, 1)),
+        ("peak wall force (N, largest over the discs)", largest("max_normal_force_n"), "magma", None),
+        ("bending severity 2πa|f_w − f_s| (m/s, largest)", largest("bending_severity_m_per_s"), "inferno", None),
     ]
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5), squeeze=False)
     for ax, (label, val, cmap, lim) in zip(axes.flat, panels):
