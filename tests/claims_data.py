@@ -220,4 +220,16 @@ def string_map(*, fixed_hz: float | None = None, unsafe_low: bool = False) -> xr
     return _map("string", bw, "quiescent")
 
 
-__all__ = ["beam", "string_map", "string_sweep", "two_disc_chain", "two_disc_maps", "two_disc_sweep"]
+def inclination_map(*, backward=None, bound_deg=(0.6, 1.2, 2.0)) -> xr.Dataset:
+    """A speed × inclination map from backward whirl (3 speeds × 0-1.5°): backward whirl at
+    the lower inclinations, its edge rising with the speed, with the static bound per speed
+    (the variable reproduce writes)."""
+    from drillwhirl.report.claims_incline import BOUND_VAR
+    bw = np.array([[1, 0, 0, 0], [1, 1, 0, 0], [1, 1, 1, 0]]) if backward is None else np.asarray(backward)
+    return xr.Dataset({"backward_whirl_discs": (("speed", "inclination"), bw.astype(np.int8)),
+                       BOUND_VAR: ("speed", np.asarray(bound_deg, float), {"units": "deg"})},
+                      coords={"speed": np.linspace(0.1, 0.3, bw.shape[0]), "inclination": [0.0, 0.5, 1.0, 1.5]},
+                      attrs={"drillwhirl_kind": "map", "parameter": "inclination"})
+
+
+__all__ = ["beam", "inclination_map", "string_map", "string_sweep", "two_disc_chain", "two_disc_maps", "two_disc_sweep"]

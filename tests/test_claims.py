@@ -20,6 +20,7 @@ import pytest
 import claims_data as D
 from drillwhirl.netcdf import write_dataset
 from drillwhirl.report import claims as C
+from drillwhirl.report.claims_incline import BOUND_VAR, inclination_claims
 from drillwhirl.report.criteria import Allowed, Claim, Criterion
 from drillwhirl.report.write import write_report
 
@@ -50,6 +51,9 @@ def _claim(key, **data):
         return {c.key: c for c in C.beam_claims(data["beam"])}[key]
     if key.startswith("fig11"):
         return {c.key: c for c in C.string_claims(data["strings"], data.get("beam"))}[key]
+    if key.startswith("incline_"):
+        inc = data.get("incline", D.inclination_map())
+        return {c.key: c for c in inclination_claims(inc, inc[BOUND_VAR].values)}[key]
     if key.startswith("map_"):
         m = data["maps"]
         return {c.key: c for c in C.map_claims(m["map_string"], m["map_two_disc_rest"], m["map_two_disc_backward"])}[key]
@@ -113,6 +117,10 @@ CASES = {
     "map_hysteresis": (lambda b, m: {"maps": m}, lambda b, m: {"maps": dict(m, **dict(zip(
         ("map_two_disc_rest", "map_two_disc_backward"), D.two_disc_maps(backward_from_hz=None))))}),
     "map_window": (lambda b, m: {"maps": m}, lambda b, m: {"maps": dict(m, map_string=D.string_map(fixed_hz=0.04))}),
+    # backward whirl that comes back at a larger inclination; an edge above the static bound
+    "incline_trend": (lambda b, m: {}, lambda b, m: {"incline": D.inclination_map(
+        backward=[[1, 0, 0, 1], [1, 1, 0, 0], [1, 1, 1, 0]])}),
+    "incline_bound": (lambda b, m: {}, lambda b, m: {"incline": D.inclination_map(bound_deg=(0.1, 0.2, 0.3))}),
 }
 
 
@@ -162,7 +170,8 @@ def test_the_status_is_computed_from_the_criteria():
 def _write_all(data: Path, beam, maps, **replace) -> None:
     runs = {"two_disc_mode1": D.two_disc_sweep(1), "two_disc_mode2": D.two_disc_sweep(2),
             "two_disc_mode2_low": D.two_disc_sweep(2, start=0.096, stop=0.4, direction="up", no_contact=True),
-            **{f"string_mode{m}": D.string_sweep(m) for m in (1, 2, 3)}, "beam": beam, **maps}
+            **{f"string_mode{m}": D.string_sweep(m) for m in (1, 2, 3)}, "beam": beam, **maps,
+            "map_two_disc_inclination": D.inclination_map()}
     runs.update(replace)
     for name, ds in runs.items():
         write_dataset(ds, data / f"{name}.nc")
