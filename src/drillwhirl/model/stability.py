@@ -47,13 +47,20 @@ class StabilityReport:
         return {k: float(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
-def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
-    mt = chain.lateral_mass
-    jt = chain.torsional_inertia
+def _fastest_free_rates(chain: DiscChain) -> tuple[float, float]:
+    """The largest free (wall-less) lateral and torsional angular frequencies [rad/s]
+    (0 for a chain whose stiffest direction is unstable)."""
     K = np.asarray(chain.lateral_stiffness, float)
     Kt = np.asarray(chain.torsional_stiffness, float)
-    lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(mt), eigvals_only=True).max())))
-    tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
+    lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(chain.lateral_mass), eigvals_only=True).max())))
+    tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(chain.torsional_inertia), eigvals_only=True).max())))
+    return lat, tor
+
+
+def stability_report(chain: DiscChain, max_speed_hz: float) -> StabilityReport:
+    mt = chain.lateral_mass
+    K = np.asarray(chain.lateral_stiffness, float)
+    lat, tor = _fastest_free_rates(chain)
     R = np.asarray(chain.radius, float)
     rho = rolling_radius(chain, max_speed_hz)
     whirl_hz = max_speed_hz * float(np.max(R / rho))
@@ -121,11 +128,6 @@ def free_step(chain: DiscChain) -> float:
     """rk4r's largest step in free flight [s]: 0.7 × RK4's stability limit of the free
     (wall-less) lateral and torsional modes and at most 1/20 of the fastest one's period;
     :func:`drillwhirl.model.dynamics.step_limit` adds 1/40 of the spin period."""
-    mt = chain.lateral_mass
-    jt = chain.torsional_inertia
-    K = np.asarray(chain.lateral_stiffness, float)
-    Kt = np.asarray(chain.torsional_stiffness, float)
-    lat = float(np.sqrt(max(0.0, scipy.linalg.eigh(K, np.diag(mt), eigvals_only=True).max())))
-    tor = float(np.sqrt(max(0.0, scipy.linalg.eigh(Kt, np.diag(jt), eigvals_only=True).max())))
+    lat, tor = _fastest_free_rates(chain)
     w = max(lat, tor, 1e-12)
     return float(min(FREE_SAFETY * RK4_IMAG / w, 2 * math.pi / (FREE_STEPS * w)))
