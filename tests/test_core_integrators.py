@@ -56,19 +56,26 @@ def fixed(method, h):
     return SolverOptions(method, rtol=0.9, atol=1e9, dt=h, h_max=h)
 
 
-@pytest.fixture(scope="module")
-def rolling(paper_chain):
-    chain = paper_chain.with_contact(damping=0.0)
+def rolling_start(chain) -> np.ndarray:
+    """Both discs on the rolling orbit at F_HZ: whirl −(R/δ)Ω at the radius where the
+    centripetal force is the wall force plus the ground spring k_1 δ."""
     omega = 2 * math.pi * F_HZ
     R, d, mt = chain.radius[0], chain.clearance[0], chain.lateral_mass[0]
     whirl = R / d * omega
-    # equilibrium of the rolling orbit: centripetal force = wall force + ground spring k_1 d
     fn = mt * d * whirl**2 - chain.lateral_stiffness.sum(axis=1)[0] * d
     rho0 = d + fn / chain.contact.stiffness
     u0 = np.zeros(dyn.state_size(2))
     p = split_state(u0)
     p.x[:] = rho0
     p.vy[:] = -whirl * rho0             # ẏ: backward along the tangent at angle 0
+    return u0
+
+
+@pytest.fixture(scope="module")
+def rolling(paper_chain):
+    chain = paper_chain.with_contact(damping=0.0)
+    omega = 2 * math.pi * F_HZ
+    u0 = rolling_start(chain)
     prob = dyn.make_problem(chain, 1.0)
     dyn.set_drive(prob.args, 0.0, 0.0, omega, ALPHA)
     ref = solve(prob, 0.0, u0, T, 10.0, SolverOptions("dopri5", rtol=1e-13, atol=1e-13))

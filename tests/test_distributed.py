@@ -15,10 +15,10 @@ import time
 from pathlib import Path
 
 import pytest
-import xarray as xr
 from distributed import Client
 
 from drillwhirl.netcdf import open_dataset
+from same_map import assert_same_map
 from waiting import wait_until
 
 BIN = Path(sys.executable).parent
@@ -85,15 +85,6 @@ def serial(tmp_path_factory):
     return open_dataset(out), time.monotonic() - t0
 
 
-def _same(a: xr.Dataset, b: xr.Dataset) -> None:
-    """Cell for cell the same data (attrs differ only in provenance: wall times, workers)."""
-    xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
-    pa, pb = dict(a.attrs), dict(b.attrs)
-    pa.pop("provenance_json")
-    pb.pop("provenance_json")
-    assert pa == pb
-
-
 def test_map_on_a_separately_started_cluster_equals_the_serial_map(cluster, serial, tmp_path, record_property):
     address, workers, startup = cluster
     out = tmp_path / "dist.nc"
@@ -105,7 +96,7 @@ def test_map_on_a_separately_started_cluster_equals_the_serial_map(cluster, seri
     assert f"({CELLS} computed, 0 reused, 2 worker(s))" in r.stdout, r.stdout
     ds = open_dataset(out)
     assert json.loads(ds.attrs["provenance_json"])["scheduler"] == address
-    _same(ds, serial[0])
+    assert_same_map(ds, serial[0])
     record_property("timings_s", {"cluster_startup": round(startup, 1), "serial_map": round(serial[1], 1),
                                   "distributed_map": round(wall, 1)})
 
@@ -132,7 +123,7 @@ def test_a_worker_killed_during_the_map_loses_nothing(cluster, serial, tmp_path,
     assert len(list(cells.glob("*.npz"))) == CELLS
     ds = open_dataset(out)
     assert (ds["status"] == 0).all()
-    _same(ds, serial[0])
+    assert_same_map(ds, serial[0])
     with Client(address, timeout=30) as c:
         assert len(c.scheduler_info()["workers"]) == 1       # the other worker finished the map
     record_property("timings_s", {"killed_after": round(t_kill, 1), "cells_stored_at_kill": stored_at_kill,

@@ -12,9 +12,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import xarray as xr
 
 from drillwhirl.map import MapSpec, build_tasks, run_cell, run_map
+from same_map import assert_same_map
 from waiting import wait_until
 
 SPEEDS = (0.1, 0.14, 0.18, 0.22)
@@ -44,21 +44,12 @@ def client():
     cluster.close()
 
 
-def _same(a: xr.Dataset, b: xr.Dataset) -> None:
-    """Identical data, cell for cell (attrs differ only in provenance: wall times)."""
-    xr.testing.assert_identical(a.drop_attrs(), b.drop_attrs())
-    pa, pb = dict(a.attrs), dict(b.attrs)
-    pa.pop("provenance_json")
-    pb.pop("provenance_json")
-    assert pa == pb
-
-
 def test_two_worker_cluster_equals_serial(spec, serial_map, client, tmp_path):
     pids = set(client.run(os.getpid).values())
     assert len(pids) == 2 and os.getpid() not in pids          # two separate worker processes
     ds = run_map(spec, tmp_path / "c", client=client)
     assert json.loads(ds.attrs["provenance_json"])["workers"] == 2
-    _same(ds, serial_map)
+    assert_same_map(ds, serial_map)
     assert int((ds["safe"] == 0).sum()) > 0 and int((ds["safe"] == 1).sum()) > 0
 
 
@@ -73,7 +64,7 @@ def test_a_killed_worker_does_not_change_the_map(spec, serial_map, client, tmp_p
 
     ds = run_map(spec, tmp_path / "c", client=client, on_cell=kill_one)
     assert killed
-    _same(ds, serial_map)
+    assert_same_map(ds, serial_map)
     client.wait_for_workers(2, timeout=30)                     # the nanny restarts the worker
     assert killed[0] not in set(client.run(os.getpid).values())
 

@@ -42,18 +42,10 @@ def _slope(dts, errs):
 
 
 def test_declared_order_on_smooth_contact(paper_chain):
-    from test_core_integrators import ALPHA, F_HZ, T, disc_error   # the problem of the order test
+    from test_core_integrators import ALPHA, F_HZ, T, disc_error, rolling_start   # the order test's problem
 
     chain = paper_chain.with_contact(damping=0.0)
-    omega = 2 * math.pi * F_HZ
-    R, d, mt = chain.radius[0], chain.clearance[0], chain.lateral_mass[0]
-    whirl = R / d * omega
-    fn = mt * d * whirl**2 - chain.lateral_stiffness.sum(axis=1)[0] * d
-    rho0 = d + fn / chain.contact.stiffness
-    u0 = np.zeros(dyn.state_size(2))
-    p = split_state(u0)
-    p.x[:] = rho0
-    p.vy[:] = -whirl * rho0
+    u0 = rolling_start(chain)
     prob = _problem(chain, F_HZ, alpha=ALPHA, memory=0.0)
     ref = solve(prob, 0.0, u0, T, 10.0, SolverOptions("dopri5", rtol=1e-13, atol=1e-13))
     dts = (4e-4, 2e-4, 1e-4, 5e-5)
