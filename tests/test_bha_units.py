@@ -179,3 +179,12 @@ def test_presets_load_validate_and_show_with_comments():
     tangent = load_case("bha-12.25in-tangent").bha
     assert vertical.well.inclination == 0 and vertical.well.hole_diameter == 0.2159
     assert tangent.well.inclination == 30 and tangent.well.hole_diameter == pytest.approx(0.31115)
+
+
+def test_display_factors_agree_with_the_unit_registry():
+    """The plain-number factors used for printing (units.INCH_M, units.KLBF_N) are the
+    registry's own conversions, so a printed klbf or inch is what the input would read."""
+    from drillwhirl.units import INCH_M, KLBF_N, to_si
+
+    assert to_si("1 in", "m", "x") == pytest.approx(INCH_M, rel=1e-15)
+    assert to_si("1 klbf", "N", "x") == pytest.approx(KLBF_N, rel=1e-15)

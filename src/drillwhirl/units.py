@@ -24,7 +24,7 @@ import math
 
 from .errors import InputError
 
-__all__ = ["OILFIELD_DEFINITIONS", "registry", "to_si", "parse_quantity", "parse_range", "describe"]
+__all__ = ["INCH_M", "KLBF_N", "OILFIELD_DEFINITIONS", "registry", "to_si", "parse_quantity", "parse_range", "describe"]
 
 #: Field units, each an exact definition (see PHYSICS.md: 1 lbm = 0.45359237 kg, 1 US gallon
 #: = 231 in³, so 1 ppg = 119.826427 kg/m³; 1 sg = 1000 kg/m³; 1 lbf = 4.4482216152605 N is
@@ -36,6 +36,11 @@ OILFIELD_DEFINITIONS = (
     "pounds_per_foot = pound / foot = ppf",              # nominal weight of tubulars, lbm per ft
     "specific_gravity = 1000 * kilogram / meter ** 3 = sg",  # density against water
 )
+
+#: Display factors for plain numbers (exact; the same values as the registry's): 1 in [m]
+#: and 1 klbf [N].  For printing and axis labels only; input goes through :func:`to_si`.
+INCH_M = 0.0254
+KLBF_N = 4448.2216152605
 
 #: Examples shown in error messages, by the SI unit of the field.
 _EXAMPLES = {

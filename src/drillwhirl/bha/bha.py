@@ -22,6 +22,7 @@ from typing import Any
 
 from ..errors import InputError
 from ..schema import Validated, check_keys
+from ..units import KLBF_N
 from .components import Component
 from .fields import quantity
 from .loads import air_weight_per_length, buoyed_weight_per_length, cos_deg, neutral_point
@@ -32,11 +33,10 @@ __all__ = ["BHA_KEYS", "Bha", "bha_from_table", "bha_to_table"]
 #: Top-level keys of a BHA case.
 BHA_KEYS = ("name", "description", "well", "operation", "model", "components")
 
-_KLBF = 4448.2216152605
 
 
 def _force(x: float) -> str:
-    return f"{x:.6g} N ({x / _KLBF:.4g} klbf)"
+    return f"{x:.6g} N ({x / KLBF_N:.4g} klbf)"
 
 
 @dataclass(frozen=True)

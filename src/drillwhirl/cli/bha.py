@@ -29,11 +29,11 @@ from ..errors import InputError
 from ..netcdf import write_dataset
 from ..statics.solve import solve_statics
 from ..schema import get_option
+from ..units import INCH_M, KLBF_N
 from .options import case_option, int_option, netcdf_out
 
 __all__ = ["COMMANDS", "bha", "statics", "critical_speeds_cmd", "load_bha"]
 
-_KLBF = 4448.2216152605
 _FIELDS = ("--weight-on-bit", "--inclination")
 
 
@@ -92,18 +92,18 @@ def bha(case_name: str, as_json: bool) -> None:
     if as_json:
         click.echo(json.dumps(out, indent=2))
         return
-    click.echo(f"{out['name']}: {out['length_m']:.2f} m, hole {out['hole_diameter_m'] / 0.0254:.3f} in, "
+    click.echo(f"{out['name']}: {out['length_m']:.2f} m, hole {out['hole_diameter_m'] / INCH_M:.3f} in, "
                f"inclination {out['inclination_deg']:g} deg, mud {out['mud_density_kg_m3']:.1f} kg/m^3")
     click.echo(f"  air weight {out['air_weight_n'] / 1e3:.2f} kN, buoyed {out['buoyed_weight_n'] / 1e3:.2f} kN "
                f"(buoyancy factor {out['buoyancy_factor']:.4f})")
     npt = out["neutral_point_m"]
-    click.echo(f"  WOB {out['weight_on_bit_n'] / 1e3:.2f} kN ({out['weight_on_bit_n'] / _KLBF:.2f} klbf), hook load "
+    click.echo(f"  WOB {out['weight_on_bit_n'] / 1e3:.2f} kN ({out['weight_on_bit_n'] / KLBF_N:.2f} klbf), hook load "
                f"at the top {out['hook_load_n'] / 1e3:.2f} kN, neutral point "
                + ("none" if npt is None else f"{npt:.2f} m above the bit"))
     click.echo("   kind        bottom m    top m   od in   id in  clearance in  buoyed N/m  name")
     for c in out["components"]:
-        click.echo(f"   {c['kind']:10s} {c['bottom_m']:8.2f} {c['top_m']:8.2f} {c['od_m'] / 0.0254:7.3f} "
-                   f"{c['id_m'] / 0.0254:7.3f} {c['clearance_m'] / 0.0254:13.4f} {c['linear_weight_n_per_m']:11.1f}"
+        click.echo(f"   {c['kind']:10s} {c['bottom_m']:8.2f} {c['top_m']:8.2f} {c['od_m'] / INCH_M:7.3f} "
+                   f"{c['id_m'] / INCH_M:7.3f} {c['clearance_m'] / INCH_M:13.4f} {c['linear_weight_n_per_m']:11.1f}"
                    f"  {c['name']}")
 
 
@@ -123,7 +123,7 @@ def statics(case_name: str, weight_on_bit, inclination, as_json: bool) -> None:
     if as_json:
         click.echo(json.dumps(out, indent=2))
         return
-    click.echo(f"{b.name}: WOB {st.weight_on_bit / _KLBF:.2f} klbf, inclination {st.inclination:g} deg, "
+    click.echo(f"{b.name}: WOB {st.weight_on_bit / KLBF_N:.2f} klbf, inclination {st.inclination:g} deg, "
                f"{len(out['contacts'])} wall contacts")
     click.echo(f"  bit side force {out['bit_side_force_n']:.1f} N (+ toward the low side), bit tilt "
                f"{out['bit_tilt_deg']:.4f} deg, max deflection {out['max_deflection_m'] * 1e3:.2f} mm")
@@ -177,13 +177,13 @@ def critical_speeds_cmd(case_name, weight_on_bit, inclination, rpm, margin, tric
         click.echo("   WOB klbf   f1 Hz    f2 Hz    f3 Hz  contacts  safe rpm")
         for r in results:
             f = r.lateral.frequency_hz
-            click.echo(f"   {r.state.weight_on_bit / _KLBF:8.2f} " + " ".join(f"{x:8.3f}" for x in f[:3])
+            click.echo(f"   {r.state.weight_on_bit / KLBF_N:8.2f} " + " ".join(f"{x:8.3f}" for x in f[:3])
                        + f" {r.state.wall_contact_nodes.size:9d}  "
                        + (", ".join(f"{a:.0f}-{z:.0f}" for a, z in r.safe_rpm) or "none")
                        + ("  BUCKLED" if r.buckled else ""))
     else:
         d = results[0].to_dict()
-        click.echo(f"{b.name}: WOB {d['weight_on_bit_n'] / _KLBF:.2f} klbf, stabilisers = {d['stabilisers']}"
+        click.echo(f"{b.name}: WOB {d['weight_on_bit_n'] / KLBF_N:.2f} klbf, stabilisers = {d['stabilisers']}"
                    + (" -- BUCKLED with these supports (negative lateral frequency)" if d["buckled"] else ""))
         click.echo("  lateral Hz:   " + " ".join(f"{f:.3f}" for f in d["lateral_hz"][:10])
                    + (" ..." if len(d["lateral_hz"]) > 10 else ""))

@@ -23,7 +23,7 @@ from ..study.bha import fe_lateral_hz
 from ..study.bha_case import bha_case_chain
 from ..reduce.settings import StabiliserSettings
 from ..schema import get_option
-from ..units import parse_quantity
+from ..units import KLBF_N, parse_quantity
 from .options import case_option
 
 __all__ = ["reduce", "COMMANDS", "reduction_summary", "bha_reduction_summary"]
@@ -138,7 +138,7 @@ def reduce(case_name: str, hook_load, stabilisers, form, excite_mode, as_json: b
         click.echo(json.dumps(out, indent=2))
         return
     if out.get("case_kind") == "bha":
-        click.echo(f"{out['case']}: {len(out['z_m'])} stations at WOB {out['weight_on_bit_n'] / 4448.2216152605:.4g} "
+        click.echo(f"{out['case']}: {len(out['z_m'])} stations at WOB {out['weight_on_bit_n'] / KLBF_N:.4g} "
                    f"klbf, {out['inclination_deg']:g} deg (top first)")
         for k, nm in enumerate(out["names"]):
             click.echo(f"  {k + 1:2d} {nm:40s} {out['kind'][k]:13s} mass {out['lateral_mass_kg'][k]:9.1f} kg  "

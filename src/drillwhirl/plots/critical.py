@@ -16,10 +16,10 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import xarray as xr  # noqa: E402
 
+from ..units import KLBF_N  # noqa: E402
+
 __all__ = ["plot_critical", "KLBF_N"]
 
-#: 1 klbf in N.
-KLBF_N = 4448.2216152605
 _COLOURS = {"lateral": ("#1f4e9e", "#3a8fd6", "#7fb8ec", "#0b2a5c"), "axial": ("#2c8c3c",), "torsional": ("#b8860b",)}
 
 
