@@ -28,8 +28,17 @@ callables; they know nothing about drillstrings.  The contract of the callables:
     in.  The model may accumulate diagnostics from it (e.g. contact onsets, time in
     contact, largest force); it must not change anything ``rhs`` reads.
     :func:`no_monitor` does nothing.
+``chart(t, u, f, args, v, fv, direction)``, ``chart_rhs``, ``chart_wprep``, ``chart_wsolve``, ``chart_step(t, u, args) -> float``
+    (``rk4w`` only) a change of coordinates in which the model's stiff part has a fixed
+    direction (frozen with the mode over a step): ``direction`` > 0 maps (u, f) to
+    (v, fv), ``direction`` ≤ 0 maps a state v back to u.  ``chart_rhs``, ``chart_wprep``
+    and ``chart_wsolve`` are ``rhs``, ``wprep`` and ``wsolve`` of the system in that
+    frame.  ``chart_step`` is the largest linearly implicit step [s] the model allows
+    from (t, u) in that frame, 0 where none should be taken (then the ``rk4r`` steps
+    are).  :func:`no_chart`, :func:`no_chart_rhs`, :func:`no_chart_step` for models
+    without one.
 ``step_limit(t, u, args) -> float``
-    (``rk4r`` only) the largest step [s] the model allows from (t, u) in its frozen mode
+    (``rk4r`` and ``rk4w``) the largest step [s] the model allows from (t, u) in its frozen mode
     (stability and accuracy of the current regime: free flight, impacts, sustained
     contact); :func:`no_step_limit` returns 0 (the base step).
 ``guard(t, u, args)``
@@ -48,9 +57,9 @@ rhs evaluations, located events, last step size, time reached].
 Status codes: 0 ok, 1 non-finite state, 2 guard violated, 3 step budget exhausted,
 4 step size underflow.
 
-Layout: this module holds the two drivers (:func:`run_rk4` for ``rk4`` and ``rk4r``,
-:func:`run_adaptive`) and
-the step-size control; :mod:`.steps` the single steps and their dispatcher; :mod:`.events`
+Layout: this module holds the adaptive driver :func:`run_adaptive`, the step-size
+control and the do-nothing callables; :mod:`.fixed` the fixed-grid driver ``run_rk4``
+(``rk4``, ``rk4r``, ``rk4w``); :mod:`.steps` the single steps and their dispatcher; :mod:`.events`
 the records of the switching functions, their location and the landing (one root
 iteration for both).
 
@@ -107,6 +116,25 @@ def no_step_limit(t, u, args):
 
 
 @njit(cache=True)
+def no_chart(t, u, f, args, v, fv, direction):
+    """A ``chart`` for models without a contact frame (``rk4w`` then never asks it:
+    :func:`no_chart_step` returns 0)."""
+    return None
+
+
+@njit(cache=True)
+def no_chart_rhs(t, v, args, dv):
+    """A ``chart_rhs`` for models without a contact frame (never called)."""
+    return None
+
+
+@njit(cache=True)
+def no_chart_step(t, u, args):
+    """A ``chart_step`` that never allows a W step."""
+    return 0.0
+
+
+@njit(cache=True)
 def no_wprep(t, u, f, hg, args, work, dfdt):
     """A ``wprep`` for problems without a Jacobian (explicit methods only)."""
     return False
@@ -155,117 +183,6 @@ def _admissible(guard, t, u, args):
     if guard(t, u, args) >= 0:
         return GUARD
     return OK
-
-
-# ----------------------------------------------------------------------------- RK4
-@njit
-def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, args, work, tab, n_switch, t0, u, h, stride,
-            n_out, m_min, out_t, out_u, stats):
-    """Classical RK4 (order 4) on a grid of base steps ``h``, with located switching events.
-
-    Covers ``n_out*stride`` base steps from ``t0``; stores the state every ``stride``
-    base steps.  With ``m_min`` = 1 every step is one base step (``rk4``).  With
-    ``m_min`` > 1 (``rk4r``, regime-aware steps) each step spans m base steps,
-    the output interval cut into the fewest steps whose mean is ≤ max(m_min·h,
-    step_limit(t, u)) and ≤ REGIME_MAX_RATIO·m_min·h, equal to within a grid step (the
-    limit asked at the start of every output interval; after a located event, m_min grid
-    steps up to the output time), so the step
-    follows the regime the model reports (long in free flight and sustained contact,
-    m_min base steps around impacts) and every step still ends on the base grid.  ``u`` holds
-    the initial state on entry and the final state on exit.  A step with a crossing inside
-    is split there (at most MAX_SPLITS times).  ``wprep``, ``wsolve``, ``work`` and
-    ``tab`` are not used by RK4; they give the drivers one signature for the shared step
-    and landing kernels.
-    """
-    n = u.size
-    f0 = np.empty(n)
-    f1 = np.empty(n)
-    B = np.empty((4, n))          # RK4 stages k2, k3, k4 and the stage argument
-    err = np.empty(n)             # (no error estimate: untouched)
-    un = np.empty(n)
-    ui = np.empty(n)
-    g0 = np.empty(n_switch)
-    g1 = np.empty(n_switch)
-    gi = np.empty(n_switch)
-    _begin(rhs, switch, freeze, args, t0, u, g0, f0)
-    nrhs = 1
-    t = t0
-    nsub = stride          # rk4r: steps in this output interval (equal to within a grid step)
-    j = 0                  # rk4r: steps taken of them
-    for k in range(n_out):
-        s = 0
-        if m_min > 1:
-            # the model's limit, asked once per output interval (and reset after every event):
-            # the fewest steps of at most that many grid steps, as equal as the grid allows
-            lim = step_limit(t, u, args)
-            mlim = float(min(REGIME_MAX_RATIO * m_min, stride))
-            if lim < mlim * h:
-                mlim = max(float(m_min), lim / h)
-            nsub = int(np.ceil(stride / mlim))      # mean step ≤ the limit, each within a grid step of it
-            j = 0
-        while s < stride:
-            m = 1
-            if m_min > 1:
-                if nsub > 0:
-                    m = (stride * (j + 1)) // nsub - s
-                    j += 1
-                else:
-                    m = min(m_min, stride - s)      # after an event: rk4's step to the output time
-            tg = t0 + (k * stride + s + m) * h
-            nsplit = 0
-            while True:
-                hh = tg - t
-                _step(RK4, rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, B, un, err, f1)
-                rhs(t + hh, un, args, f1)
-                switch(t + hh, un, args, g1)
-                nrhs += RK4_STAGE_RHS + 1
-                th, kk = _locate(rhs, wprep, wsolve, switch, args, work, tab, t, hh, u, f0, un, f1, g0, g1, B, err,
-                                 ui, gi)
-                if kk >= 0 and _interior(th) and nsplit < MAX_SPLITS:
-                    # land on the crossing with the RK4 step itself, then start the rest of the step
-                    hs, mm = _land(RK4, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un,
-                                   f1, err, g1)
-                    nrhs += RK4_STAGE_RHS * mm
-                    monitor(t, t + hs, un, g0, args)
-                    t = t + hs
-                    for i in range(n):
-                        u[i] = un[i]
-                    freeze(t, u, g0, args)
-                    rhs(t, u, args, f0)
-                    nrhs += 1
-                    nsplit += 1
-                    stats[ST_EVENTS] += 1
-                    nsub = 0                    # rk4r: the smallest steps up to the next output time
-                    continue
-                if kk >= 0:
-                    _force_sign(g0, g1, kk, g0[kk])
-                    monitor(t, tg, un, g0, args)
-                    freeze(tg, un, g0, args)
-                    rhs(tg, un, args, f1)
-                    nrhs += 1
-                    nsub = 0
-                else:
-                    _record(g0, g1)
-                    monitor(t, tg, un, g0, args)
-                t = tg
-                for i in range(n):
-                    u[i] = un[i]
-                    f0[i] = f1[i]
-                break
-            stats[ST_ACCEPTED] += 1
-            s += m
-        bad = _admissible(guard, t, u, args)
-        if bad != OK:
-            stats[ST_RHS] += nrhs
-            stats[ST_T] = t
-            return bad, k
-        out_t[k] = t
-        for i in range(n):
-            out_u[k, i] = u[i]
-    stats[ST_RHS] += nrhs
-    stats[ST_H] = h
-    stats[ST_T] = t
-    return OK, n_out
 
 
 # ----------------------------------------------------------------------------- adaptive

@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..schema import Validated, option
-from . import kernels
+from . import fixed, kernels
 from .tableaus import METHOD_ORDER, TABLEAUS, RosenbrockTableau
 
 METHODS = tuple(TABLEAUS)
@@ -37,8 +37,11 @@ class Problem:
         Called after every accepted step (diagnostics accumulated by the model); default
         :func:`~drillwhirl.integrate.kernels.no_monitor`.
     step_limit : numba dispatcher, optional
-        The largest step the model allows in its current regime (``rk4r``); default
-        :func:`~drillwhirl.integrate.kernels.no_step_limit` (the base step).
+        The largest step the model allows in its current regime (``rk4r``, ``rk4w``);
+        default :func:`~drillwhirl.integrate.kernels.no_step_limit` (the base step).
+    chart, chart_step, chart_rhs, chart_wprep, chart_wsolve : numba dispatchers, optional
+        The model's contact frame, the W step it allows there and the system in it
+        (``rk4w``); default: the do-nothing callables of :mod:`.kernels` (no W steps).
     args : tuple
         Passed unchanged to every callable.
     n_switch : int
@@ -70,6 +73,11 @@ class Problem:
     freeze: Callable = kernels.no_freeze
     monitor: Callable = kernels.no_monitor
     step_limit: Callable = kernels.no_step_limit
+    chart: Callable = kernels.no_chart
+    chart_step: Callable = kernels.no_chart_step
+    chart_rhs: Callable = kernels.no_chart_rhs
+    chart_wprep: Callable = kernels.no_wprep
+    chart_wsolve: Callable = kernels.no_wsolve
 
 
 @dataclass(frozen=True)
@@ -78,10 +86,13 @@ class SolverOptions(Validated):
 
     Attributes
     ----------
-    method : {'rk4', 'dopri5', 'rosw3', 'rodas5', 'rk4r'}
+    method : {'rk4', 'dopri5', 'rosw3', 'rodas5', 'rk4r', 'rk4w'}
         ``rk4`` (default): classical fixed step, order 4.  ``rk4r``: RK4 with
         regime-aware steps, multiples of ``dt`` that the model allows in its current regime
-        (free flight, impacts, sustained contact), landing on the output times.  ``dopri5``: adaptive
+        (free flight, impacts, sustained contact), landing on the output times.  ``rk4w``:
+        ``rk4r`` plus linearly implicit Rosenbrock-W steps (ROS34PW2, order 3) in the
+        model's contact frame in sustained contact, where the wall mode no longer limits
+        the step.  ``dopri5``: adaptive
         Dormand-Prince 5(4).  ``rosw3``: Rosenbrock-W ROS34PW2, order 3(2).  ``rodas5``:
         adaptive Rosenbrock Rodas5P, order 5(4), L-stable, stiffly accurate (the wall and
         friction stiffness are treated implicitly, so the step follows accuracy, not the
@@ -143,8 +154,8 @@ STATUS_TEXT = {
 }
 
 
-FIXED_STEP = ("rk4", "rk4r")
-"""The methods on a grid of base steps (driver :func:`.kernels.run_rk4`)."""
+FIXED_STEP = ("rk4", "rk4r", "rk4w")
+"""The methods on a grid of base steps (driver :func:`.fixed.run_rk4`)."""
 
 RK4R_SUBDIVISION = 8
 """``rk4r`` lays its grid at dt/8 and takes steps of at least 8 grid steps (= rk4's step
@@ -157,7 +168,7 @@ def _grid(options, dt_out: float) -> tuple[int, int]:
     if options.dt is None:
         raise InputError("run.dt", None, f"{options.method} needs a fixed time step dt > 0 s")
     stride = max(1, int(math.ceil(dt_out / options.dt - 1e-9)))
-    if options.method == "rk4r":
+    if options.method in ("rk4r", "rk4w"):
         return stride * RK4R_SUBDIVISION, RK4R_SUBDIVISION
     return stride, 1
 
@@ -169,10 +180,11 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
         wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
         wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
         work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
-        return kernels.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
-                               problem.monitor, problem.step_limit, problem.args, work, _PLACEHOLDER,
-                               problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
-                               m_min, out_t, out_u, st)
+        return fixed.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
+                             problem.monitor, problem.step_limit, problem.chart, problem.chart_step, problem.chart_rhs,
+                             problem.chart_wprep, problem.chart_wsolve, problem.args, work,
+                             _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,
+                             m_min, options.method == "rk4w", out_t, out_u, st)
     hmax = options.h_max if options.h_max is not None else dt_out
     h0 = options.dt if options.dt is not None else min(hmax, 1e-3)
     method, tab = _adaptive(options.method)
@@ -188,7 +200,8 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
 
 _PLACEHOLDER = TABLEAUS["rosw3"]
 """The tableau argument of the kernels for rk4 and dopri5, which bake their coefficients
-in: unused, it keeps one compiled signature for every method."""
+in (unused: it keeps one compiled signature for every method), and the W steps' tableau
+of rk4w (ROS34PW2, a W-method: any Jacobian approximation keeps its order)."""
 
 
 def _adaptive(method: str):
@@ -227,7 +240,7 @@ def solve(problem: Problem, t0: float, u0: np.ndarray, duration: float, samples_
             stride, m_min = _grid(options, dt_out)
             work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
             status, done = S.run_rk4(problem.args, work, _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride,
-                                     stride, n_out, m_min, out_t, out_u, st)
+                                     stride, n_out, m_min, options.method == "rk4w", out_t, out_u, st)
         else:
             hmax = options.h_max if options.h_max is not None else dt_out
             h0 = options.dt if options.dt is not None else min(hmax, 1e-3)

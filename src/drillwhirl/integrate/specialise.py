@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import ast
 import builtins
+import copy
 import functools
 import hashlib
 import importlib
@@ -33,9 +34,11 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "wprep", "wsolve")
-OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_step_limit", "wprep": "no_wprep",
-            "wsolve": "no_wsolve"}
+CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
+             "chart_wprep", "chart_wsolve", "wprep", "wsolve")
+OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_step_limit", "chart": "no_chart",
+            "chart_step": "no_chart_step", "chart_rhs": "no_chart_rhs", "chart_wprep": "no_wprep",
+            "chart_wsolve": "no_wsolve", "wprep": "no_wprep", "wsolve": "no_wsolve"}
 """Callables a model module may leave out: the kernels' do-nothing defaults are bound instead."""
 
 
@@ -69,10 +72,16 @@ def _modules():
 
 
 class _Strip(ast.NodeTransformer):
-    """Drop the callable parameters from kernel definitions and from calls between kernels."""
+    """Drop the callable parameters from kernel definitions and from calls between kernels.
 
-    def __init__(self, kernels: dict[str, int]):
-        self.kernels = kernels      # name -> number of parameters left
+    A kernel called with callables under other names than its parameters (e.g. the
+    Rosenbrock step called with the model's ``chart_rhs`` as its ``rhs``) is *cloned*:
+    a copy of it with those names bound instead (``_rb_step__chart_rhs_chart_wprep_chart_wsolve``),
+    added to ``clones`` and called instead."""
+
+    def __init__(self, kernels: dict[str, ast.FunctionDef], clones: dict[str, ast.FunctionDef]):
+        self.kernels = kernels      # name -> definition (callable parameters not yet removed)
+        self.clones = clones        # clone name -> its (unstripped) definition, filled on demand
 
     def visit_FunctionDef(self, node):
         self.generic_visit(node)
@@ -86,14 +95,42 @@ class _Strip(ast.NodeTransformer):
         if isinstance(node.func, ast.Name) and node.func.id in self.kernels:
             if node.keywords:
                 raise RuntimeError(f"specialise: call of kernel {node.func.id} with keyword arguments")
-            node.args = [a for a in node.args if not (isinstance(a, ast.Name) and a.id in CALLABLES)]
-            if len(node.args) != self.kernels[node.func.id]:
-                raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes a callable under another "
-                                   f"name than {CALLABLES} (line {node.lineno})")
+            params = _params(self.kernels[node.func.id])
+            if len(node.args) != len(params):
+                raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes {len(node.args)} arguments "
+                                   f"for {len(params)} (line {node.lineno})")
+            binding = {}
+            for p, a in zip(params, node.args):
+                if p in CALLABLES:
+                    if not (isinstance(a, ast.Name) and a.id in CALLABLES):
+                        raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes "
+                                           f"{ast.unparse(a)} as its callable {p}, not one of {CALLABLES} "
+                                           f"(line {node.lineno})")
+                    if a.id != p:
+                        binding[p] = a.id
+                elif isinstance(a, ast.Name) and a.id in CALLABLES:
+                    raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes the callable {a.id} "
+                                       f"as its parameter {p} (line {node.lineno})")
+            node.args = [a for p, a in zip(params, node.args) if p not in CALLABLES]
+            if binding:
+                node.func.id = self._clone(node.func.id, binding)
         elif any(isinstance(a, ast.Name) and a.id in CALLABLES for a in node.args):
             raise RuntimeError(f"specialise: {ast.unparse(node.func)} is passed a callable but is not a kernel "
                                f"(an njit function with a callable parameter; line {node.lineno})")
         return node
+
+    def _clone(self, name: str, binding: dict[str, str]) -> str:
+        new = name + "__" + "_".join(binding[p] for p in _params(self.kernels[name]) if p in binding)
+        if new not in self.clones and new not in self.kernels:
+            node = copy.deepcopy(self.kernels[name])
+            node.name = new
+            for n in ast.walk(node):
+                if isinstance(n, ast.Name) and n.id in binding:
+                    n.id = binding[n.id]
+                elif isinstance(n, ast.arg) and n.arg in binding:
+                    n.arg = binding[n.arg]
+            self.clones[new] = node
+        return new
 
 
 def _is_plain(d) -> bool:
@@ -108,11 +145,12 @@ def _with_cache(d):
 
 def _source(model_module: str) -> str:
     defs = [(mod, node) for mod in _modules() for node in _kernel_defs(mod)]
-    kernels = {node.name: len([p for p in _params(node) if p not in CALLABLES]) for _, node in defs}
+    kernels = {node.name: copy.deepcopy(node) for _, node in defs}
     if len(kernels) != len(defs):
         raise RuntimeError("specialise: two kernels share a name")
     imports: dict[str, tuple[str, object]] = {}     # global name -> (home module, object)
     keep = []
+    clones: dict[str, ast.FunctionDef] = {}
     for mod, node in defs:
         used = {n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Load)}
         local = set(_params(node)) | {n.id for n in ast.walk(node) if isinstance(n, ast.Name)
@@ -128,7 +166,12 @@ def _source(model_module: str) -> str:
             if name in imports and imports[name][1] is not obj:
                 raise RuntimeError(f"specialise: global {name} differs between {imports[name][0]} and {mod.__name__}")
             imports.setdefault(name, (mod.__name__, obj))
-        keep.append(_Strip(kernels).visit(node))
+        keep.append(_Strip(kernels, clones).visit(node))
+    done: set[str] = set()
+    while set(clones) - done:                  # clones may call kernels that need clones in turn
+        for name in sorted(set(clones) - done):
+            done.add(name)
+            keep.append(_Strip(kernels, clones).visit(clones[name]))
     by_home: dict[str, list[str]] = {}
     for name, (home, _) in imports.items():
         by_home.setdefault(home, []).append(name)

@@ -143,11 +143,13 @@ ROS34PW2 = RosenbrockTableau(a=ROS_A, c=ROS_CC / 1.0, m=ROS_M, e=ROS_E, stage_c=
 RODAS5P = RosenbrockTableau(a=RODAS5P_A, c=RODAS5P_C, m=RODAS5P_M, e=RODAS5P_E, stage_c=RODAS5P_STAGE_C,
                             d=RODAS5P_D, gamma=RODAS5P_GAMMA, order=5, embedded_order=4)
 
-TABLEAUS = {"rk4": RK4, "dopri5": DP5, "rosw3": ROS34PW2, "rodas5": RODAS5P, "rk4r": RK4}
+TABLEAUS = {"rk4": RK4, "dopri5": DP5, "rosw3": ROS34PW2, "rodas5": RODAS5P, "rk4r": RK4, "rk4w": ROS34PW2}
 """The methods, by the name of ``SolverOptions.method``: the one registry (its order is
 the order of ``METHODS`` in messages).  ``rk4r`` is RK4 with regime-aware steps
 (multiples of the base step that the model allows, see
-:func:`drillwhirl.integrate.kernels.run_rk4`): the same tableau."""
+:func:`drillwhirl.integrate.fixed.run_rk4`): the same tableau.  ``rk4w`` is ``rk4r`` plus
+ROS34PW2 W-steps in the model's contact frame where it allows them: its declared order is
+the W steps' 3 (its RK4 steps have 4)."""
 
 METHOD_ORDER = {name: tab.order for name, tab in TABLEAUS.items()}
 """Declared (global) order of each method; tested in ``tests/test_core_integrators.py``."""

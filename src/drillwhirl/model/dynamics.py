@@ -47,12 +47,14 @@ from numba import njit
 from ..contact.laws import contact_switch, friction_force, normal_force, pushing_normal_force
 from .chain import DiscChain
 from .jacobian import make_work, wprep, wsolve
-from .stability import free_step
+from .chart import chart, chart_step, chart_wprep, chart_wsolve, contact_frame_rates, contact_frame_to_cartesian
+from .stability import free_rate, free_step
 from .layout import (DIAG_CONTACT_TIME, DIAG_MAX_FN, DIAG_MAX_RHO, DIAG_ONSETS, pack, set_drive, split_state,
                      state_offsets, state_size)
 
-__all__ = ["rhs", "switch", "guard", "freeze", "monitor", "step_limit", "wprep", "wsolve", "make_work", "pack", "set_drive",
-           "state_size", "state_scale", "make_problem"]
+__all__ = ["rhs", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
+           "chart_wprep", "chart_wsolve", "wprep", "wsolve", "make_work", "pack", "set_drive", "state_size",
+           "state_scale", "make_problem"]
 
 
 def state_scale(chain: DiscChain, frequency_hz: float = 1.0) -> np.ndarray:
@@ -161,6 +163,21 @@ def rhs(t, u, args, du):
         du[o.theta_rate + i] = thdd
     du[o.friction_work] = wf
     du[o.other_work] = wo + psid * tq_el_sum
+
+
+_rhs_inline = njit(cache=True, inline="always", fastmath={"contract", "arcp", "nsz"})(rhs.py_func)
+"""The same :func:`rhs`, compiled into :func:`chart_rhs` (a call passes ``args`` member by member)."""
+
+
+@njit(cache=True, inline="always")
+def chart_rhs(t, v, args, dv):
+    """The rates of a contact-frame state ``v`` (``rk4w``'s W steps, see
+    :mod:`~drillwhirl.model.chart`): :func:`rhs` at its x, y state, turned into
+    contact-frame rates."""
+    u = args.chart_state
+    contact_frame_to_cartesian(v, args, u)
+    _rhs_inline(t, u, args, dv)
+    contact_frame_rates(v, u, args, dv)
 
 
 @njit(cache=True)
@@ -335,9 +352,10 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     tolerances."""
     from ..integrate.solver import Problem
 
-    args = pack(chain, max_radius_factor, free_step=free_step(chain))
+    args = pack(chain, max_radius_factor, free_step=free_step(chain), free_rate=free_rate(chain))
     # module=__name__: the integrators are specialised for this module's callables and
     # cached on disk (see drillwhirl.integrate.specialise)
     return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, monitor=monitor, step_limit=step_limit,
-                   args=args, n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve,
+                   chart=chart, chart_step=chart_step, chart_rhs=chart_rhs, chart_wprep=chart_wprep,
+                   chart_wsolve=chart_wsolve, args=args, n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve,
                    work=make_work(chain.n), module=__name__)

@@ -84,6 +84,7 @@ class StepRule(NamedTuple):
     float64 array of length 1; ``last_event`` is rewritten by ``freeze``)."""
 
     free_step: np.ndarray     # largest step in free flight from the free modes [s]
+    free_rate: np.ndarray     # fastest free (wall-less) lateral or torsional angular frequency [rad/s] (rk4w)
     memory: np.ndarray        # after a located crossing, this long at the smallest step [s]
     last_event: np.ndarray    # time of the last located crossing (or integration start) [s]
 
@@ -98,7 +99,9 @@ class KernelArgs(NamedTuple):
     contact_mode: np.ndarray          # N: 1.0 while the wall pushes disc i (frozen per step)
     diagnostics: np.ndarray           # N×4: the DIAG_* columns, written by dynamics.monitor
     diagnostics_from: np.ndarray      # length 1: start of the analysed window [s]
-    steps: StepRule                   # the regime-aware step rule of rk4r
+    steps: StepRule                   # the regime-aware step rule of rk4r and rk4w
+    chart_state: np.ndarray           # 6N+2: scratch, the x, y state of a contact-frame state
+    chart_lu: np.ndarray              # (2N, 6, 6): the contact-frame W operator's LU per disc, then scratch
 
 
 class StateParts(NamedTuple):
@@ -174,13 +177,14 @@ def _column(values, n: int) -> np.ndarray:
     return a
 
 
-def pack(chain, max_radius_factor: float | None = None, free_step: float = 0.05, memory: float = 2.0) -> KernelArgs:
+def pack(chain, max_radius_factor: float | None = None, free_step: float = 0.05, memory: float = 2.0,
+         free_rate: float = 0.0) -> KernelArgs:
     """The :class:`KernelArgs` of ``chain`` (drive zero, every disc free of the wall).
 
     ``max_radius_factor``: a disc farther than this many clearances from the axis stops
     a run as diverged (default 10 with contact, 1e4 without).  ``free_step`` and
-    ``memory`` [s] set rk4r's step rule (:class:`StepRule`; see
-    :func:`drillwhirl.model.stability.regime_step_rule`).
+    ``memory`` [s] set rk4r's step rule and ``free_rate`` [rad/s] rk4w's (:class:`StepRule`; see
+    :func:`drillwhirl.model.dynamics.step_limit` and :func:`drillwhirl.model.chart.chart_step`).
     """
     n = chain.n
     c = chain.contact
@@ -223,7 +227,9 @@ def pack(chain, max_radius_factor: float | None = None, free_step: float = 0.05,
                       torsional_stiffness=np.array(chain.torsional_stiffness, dtype=np.float64, order="C"),
                       drive=drive, contact_mode=np.zeros(n), diagnostics=np.zeros((n, len(DIAG_COLUMNS))),
                       diagnostics_from=np.zeros(1),
-                      steps=StepRule(np.array([float(free_step)]), np.array([float(memory)]), np.zeros(1)))
+                      steps=StepRule(np.array([float(free_step)]), np.array([float(free_rate)]),
+                                     np.array([float(memory)]), np.zeros(1)),
+                      chart_state=np.zeros(state_size(n)), chart_lu=np.zeros((2 * n, 6, 6)))
 
 
 def set_drive(args: KernelArgs, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:

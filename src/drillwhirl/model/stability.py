@@ -131,3 +131,9 @@ def free_step(chain: DiscChain) -> float:
     lat, tor = _fastest_free_rates(chain)
     w = max(lat, tor, 1e-12)
     return float(min(FREE_SAFETY * RK4_IMAG / w, 2 * math.pi / (FREE_STEPS * w)))
+
+
+def free_rate(chain: DiscChain) -> float:
+    """The fastest free (wall-less) lateral or torsional angular frequency [rad/s]
+    (``rk4w``'s step rule, :func:`drillwhirl.model.chart.chart_step`)."""
+    return float(max(_fastest_free_rates(chain)))

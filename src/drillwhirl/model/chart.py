@@ -1,0 +1,293 @@
+"""The contact frame: polar coordinates of the discs the wall pushes, for ``rk4w``.
+
+In sustained contact the stiff part of the chain is radial: the wall spring and dashpot
+k_s(ρ − δ) + c_s ρ̇ act along the outward normal n̂ = (cos φ, sin φ), and the friction
+damper μ_d F_n/V_0 acts on the slip V_rel = R·Ω + v_t.  Both directions turn with the
+whirl (0.3 rad in 10 ms at 4.8 Hz), so a linearisation in the fixed x, y frame at the
+start of a step misses them by the end of it; in the polar coordinates of the disc centre
+they are fixed, and a linearly implicit step with the Jacobian of only these terms is
+stable at steps set by the smooth dynamics instead of the 49 Hz wall mode.
+
+**Chart.**  For a disc whose contact mode is frozen to pushing, the slots of x, y, ẋ, ẏ
+hold instead
+
+    ρ = |r|,  φ = atan2(y, x),  v_r = n̂·v,  v_t = t̂·v    (t̂ = (−sin φ, cos φ)),
+
+with the rates (a = the Cartesian acceleration of :func:`~drillwhirl.model.dynamics.rhs`)
+
+    ρ̇ = v_r,  φ̇ = v_t/ρ,  v̇_r = n̂·a + v_t²/ρ,  v̇_t = t̂·a − v_r v_t/ρ .
+
+Every other slot (θ, θ̇, the free discs, the work integrals) is unchanged.  :func:`chart`
+maps a state and its rate into the chart and a state back;
+:func:`~drillwhirl.model.dynamics.chart_rhs` gives the rates in it.
+
+**W operator.**  :func:`chart_wprep` builds, per pushing disc, the Jacobian of the rates
+of (ρ, φ, θ, v_r, v_t, θ̇) with respect to the same six, from
+
+* the kinematics (ρ̇ = v_r, φ̇ = v_t/ρ, θ̇) and the centripetal and Coriolis terms;
+* the wall force F_n = k_s(ρ − δ) + c_s v_r and the friction F_t = −μ_d F_n tanh(s),
+  s = (R·Ω + v_t)/V_0, mapped to (v̇_r, v̇_t, θ̈) through the disc's inverse inertia block
+  (which couples them through the unbalance m e: without it the wall force's torque on
+  the eccentric mass, 40 % of k_s/M̃ for Table 1, is missed and the step is unstable);
+
+and factorises I − hγ J.  Everything else (lateral and torsional springs, the unbalance
+forcing, the coupling between discs) is left to the explicit part of the W-method: its
+order holds for any W (Rang & Angermann 2005).
+"""
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ..contact.laws import friction_force, friction_slope, pushing_normal_force
+from .layout import state_offsets
+
+W_FORCING = 2.0     # rk4w: radians of the unbalance forcing, seen in the contact frame, per step at most
+W_FREE = 1.5        # rk4w: h × the fastest free (torsional or lateral) angular frequency at most
+LU_TINY = 1e-12     # a pivot below this (the operator is ~I + O(h²k_s/M̃)) refuses the step
+
+
+@njit(cache=True, inline="always")
+def contact_frame_to_cartesian(v, args, u):
+    """The x, y frame state ``u`` of the contact-frame state ``v`` (every slot copied,
+    the pushing discs' x, y, ẋ, ẏ rebuilt from ρ, φ, v_r, v_t)."""
+    n = args.table.lateral_mass.size
+    o = state_offsets(n)
+    mode = args.contact_mode
+    for k in range(v.size):
+        u[k] = v[k]
+    for i in range(n):
+        if mode[i] > 0.0:
+            rho = v[o.x + i]
+            c = math.cos(v[o.y + i])
+            s = math.sin(v[o.y + i])
+            vr = v[o.vx + i]
+            vt = v[o.vy + i]
+            u[o.x + i] = rho * c
+            u[o.y + i] = rho * s
+            u[o.vx + i] = vr * c - vt * s
+            u[o.vy + i] = vr * s + vt * c
+
+
+@njit(cache=True, inline="always")
+def contact_frame_rates(v, u, args, du):
+    """Turn ``du`` = f(u) (x, y frame) into the contact-frame rates of ``v`` in place
+    (the pushing discs' four slots; ``u`` = the x, y state of ``v``)."""
+    n = args.table.lateral_mass.size
+    o = state_offsets(n)
+    mode = args.contact_mode
+    for i in range(n):
+        if mode[i] > 0.0:
+            rho = v[o.x + i]
+            vr = v[o.vx + i]
+            vt = v[o.vy + i]
+            c = u[o.x + i] / rho
+            s = u[o.y + i] / rho
+            ax = du[o.vx + i]
+            ay = du[o.vy + i]
+            du[o.x + i] = vr
+            du[o.y + i] = vt / rho
+            du[o.vx + i] = c * ax + s * ay + vt * vt / rho
+            du[o.vy + i] = -s * ax + c * ay - vr * vt / rho
+
+
+@njit(cache=True, inline="always")
+def chart(t, u, f, args, v, fv, direction):
+    """Change of coordinates of the kernel contract (``rk4w``).
+
+    ``direction`` > 0: (u, f) in the x, y frame → (v, fv) in the contact frame (whose
+    rates :func:`~drillwhirl.model.dynamics.chart_rhs` gives).  ``direction`` ≤ 0: the
+    contact-frame ``u`` → the x, y frame ``v`` (``f``, ``fv`` unused)."""
+    n = args.table.lateral_mass.size
+    o = state_offsets(n)
+    mode = args.contact_mode
+    if direction <= 0:
+        contact_frame_to_cartesian(u, args, v)
+        return
+    for k in range(u.size):
+        v[k] = u[k]
+        fv[k] = f[k]
+    for i in range(n):
+        if mode[i] > 0.0:
+            x = u[o.x + i]
+            y = u[o.y + i]
+            rho = math.sqrt(x * x + y * y)
+            c = x / rho
+            s = y / rho
+            v[o.x + i] = rho
+            v[o.y + i] = math.atan2(y, x)
+            v[o.vx + i] = c * u[o.vx + i] + s * u[o.vy + i]
+            v[o.vy + i] = -s * u[o.vx + i] + c * u[o.vy + i]
+    contact_frame_rates(v, u, args, fv)
+
+
+@njit(cache=True, inline="always")
+def _unit_response(b1, b2, b3, sa, ca, ub, im, ij, nx, ny, out):
+    """(n̂·a, t̂·a, θ̈) of a unit generalised force (b1, b2, b3) through the disc's 3×3
+    inertia block (the closed form of :func:`~drillwhirl.model.dynamics.rhs`)."""
+    thdd = (b3 + ub * (sa * b1 - ca * b2) * im) * ij
+    ax = (b1 + ub * sa * thdd) * im
+    ay = (b2 - ub * ca * thdd) * im
+    out[0] = nx * ax + ny * ay
+    out[1] = -ny * ax + nx * ay
+    out[2] = thdd
+
+
+@njit(cache=True, inline="always")
+def _force_rows(A, row, per_fn, per_ft, ks, cs, cf, R):
+    """Row ``row`` of J from F_n = k_s(ρ−δ) + c_s v_r and F_t's slope −c_f in v_t + R θ̇."""
+    A[row, 0] += per_fn * ks
+    A[row, 3] += per_fn * cs
+    A[row, 4] -= per_ft * cf
+    A[row, 5] -= per_ft * cf * R
+
+
+@njit(cache=True)
+def chart_wprep(t, v, f, hg, args, work, dfdt):
+    """Factorise, per pushing disc, I − hg J of the contact-frame rates (see the module
+    docstring) into ``args.chart_lu``; ∂f/∂t is taken as 0 (allowed for a W-method).
+    Returns False if a pivot is below :data:`LU_TINY`."""
+    tab = args.table
+    drive = args.drive
+    mode = args.contact_mode
+    n = tab.lateral_mass.size
+    o = state_offsets(n)
+    tau = t - drive.t0[0]
+    psi = drive.psi0[0] + drive.omega0[0] * tau + 0.5 * drive.alpha[0] * tau * tau
+    psid = drive.omega0[0] + drive.alpha[0] * tau
+    for k in range(dfdt.size):
+        dfdt[k] = 0.0
+    for i in range(n):
+        if mode[i] <= 0.0:
+            continue
+        A = args.chart_lu[i]
+        g = args.chart_lu[n + i, 0]
+        for a in range(6):
+            for b in range(6):
+                A[a, b] = 0.0
+        rho = v[o.x + i]
+        vr = v[o.vx + i]
+        vt = v[o.vy + i]
+        ks = tab.contact_stiffness[i]
+        cs = tab.contact_damping[i]
+        R = tab.radius[i]
+        # kinematics, centripetal and Coriolis terms; rows/columns 0 ρ, 1 φ, 2 θ, 3 v_r, 4 v_t, 5 θ̇
+        A[0, 3] = 1.0
+        A[1, 0] = -vt / (rho * rho)
+        A[1, 4] = 1.0 / rho
+        A[2, 5] = 1.0
+        A[3, 0] = -vt * vt / (rho * rho)
+        A[3, 4] = 2.0 * vt / rho
+        A[4, 0] = vr * vt / (rho * rho)
+        A[4, 3] = -vt / rho
+        A[4, 4] = -vr / rho
+        # the wall and friction forces through the inertia block
+        fn = pushing_normal_force(rho - tab.clearance[i], vr, ks, cs)
+        slip = ((psid + v[o.theta_rate + i]) * R + vt) / tab.slip_velocity[i]
+        dft_dfn = friction_force(slip, 1.0, tab.friction[i])               # ∂F_t/∂F_n
+        cf = friction_slope(slip, fn, tab.friction[i], tab.slip_velocity[i])  # −∂F_t/∂V_rel
+        nx = math.cos(v[o.y + i])
+        ny = math.sin(v[o.y + i])
+        a = psi + v[o.theta + i] + tab.phase[i]
+        sa = math.sin(a)
+        ca = math.cos(a)
+        ub = tab.unbalance[i]
+        im = tab.inv_lateral_mass[i]
+        ij = tab.inv_effective_inertia[i]
+        _unit_response(-nx, -ny, 0.0, sa, ca, ub, im, ij, nx, ny, g)       # F_n pushes along −n̂
+        gn0, gn1, gn2 = g[0], g[1], g[2]
+        _unit_response(-ny, nx, R, sa, ca, ub, im, ij, nx, ny, g)          # F_t along t̂, torque R F_t
+        gt0, gt1, gt2 = g[0], g[1], g[2]
+        _force_rows(A, 3, gn0 + gt0 * dft_dfn, gt0, ks, cs, cf, R)    # rows v̇_r, v̇_t, θ̈: per newton
+        _force_rows(A, 4, gn1 + gt1 * dft_dfn, gt1, ks, cs, cf, R)    # of F_n (the friction follows
+        _force_rows(A, 5, gn2 + gt2 * dft_dfn, gt2, ks, cs, cf, R)    # it) and of F_t
+        for a in range(6):
+            for b in range(6):
+                A[a, b] = -hg * A[a, b]
+            A[a, a] += 1.0
+        for k in range(6):                   # LU without pivoting: the operator is I + O(hg)
+            if not (abs(A[k, k]) > LU_TINY):
+                return False
+            inv = 1.0 / A[k, k]
+            for r in range(k + 1, 6):
+                A[r, k] *= inv
+                fk = A[r, k]
+                if fk != 0.0:
+                    for c2 in range(k + 1, 6):
+                        A[r, c2] -= fk * A[k, c2]
+    return True
+
+
+@njit(cache=True, inline="always")
+def chart_wsolve(work, r, out, args):
+    """Apply (I − hg J)⁻¹ of :func:`chart_wprep`: the pushing discs' six slots through
+    their LU factors, every other slot unchanged (its row of J is zero)."""
+    mode = args.contact_mode
+    n = args.table.lateral_mass.size
+    o = state_offsets(n)
+    for k in range(r.size):
+        out[k] = r[k]
+    for i in range(n):
+        if mode[i] > 0.0:
+            A = args.chart_lu[i]
+            b = args.chart_lu[n + i, 1]
+            b[0] = r[o.x + i]
+            b[1] = r[o.y + i]
+            b[2] = r[o.theta + i]
+            b[3] = r[o.vx + i]
+            b[4] = r[o.vy + i]
+            b[5] = r[o.theta_rate + i]
+            for k in range(6):
+                for q in range(k + 1, 6):
+                    b[q] -= A[q, k] * b[k]
+            for k in range(5, -1, -1):
+                s = b[k]
+                for c2 in range(k + 1, 6):
+                    s -= A[k, c2] * b[c2]
+                b[k] = s / A[k, k]
+            out[o.x + i] = b[0]
+            out[o.y + i] = b[1]
+            out[o.theta + i] = b[2]
+            out[o.vx + i] = b[3]
+            out[o.vy + i] = b[4]
+            out[o.theta_rate + i] = b[5]
+
+
+@njit(cache=True)
+def chart_step(t, u, args):
+    """The largest contact-frame W step [s] from (t, u) (``rk4w``), 0 where it is not
+    taken.
+
+    * 0 within ``args.steps.memory`` of the last located crossing (impacts, bouncing,
+      releases, a speed step's start: RK4 at the base step there, as ``rk4``) and
+      whenever a disc with a wall is not pushing (free flight and mixed states:
+      ``rk4r``'s rules);
+    * else the smallest over the discs of W_FORCING / |Ω − φ̇| (the unbalance forcing as
+      the contact frame sees it: Ω the spin, φ̇ the whirl) and W_FREE / ω_free, with
+      ω_free the fastest free lateral or torsional mode (``args.steps.free_rate``).
+    """
+    rule = args.steps
+    if t - rule.last_event[0] < rule.memory[0]:
+        return 0.0
+    tab = args.table
+    drive = args.drive
+    mode = args.contact_mode
+    n = tab.lateral_mass.size
+    o = state_offsets(n)
+    psid = drive.omega0[0] + drive.alpha[0] * (t - drive.t0[0])
+    lim = W_FREE / rule.free_rate[0] if rule.free_rate[0] > 0.0 else 1e300
+    pushing = 0
+    for i in range(n):
+        if tab.contact_on[i] <= 0.0:
+            continue
+        if mode[i] <= 0.0:
+            return 0.0
+        pushing += 1
+        x = u[o.x + i]
+        y = u[o.y + i]
+        whirl = (x * u[o.vy + i] - y * u[o.vx + i]) / (x * x + y * y)
+        rel = abs(psid + u[o.theta_rate + i] - whirl)
+        if rel > 0.0:
+            lim = min(lim, W_FORCING / rel)
+    return lim if pushing > 0 else 0.0
