@@ -41,6 +41,7 @@ STEPS = {
     "rosw3": (1e-3, 5e-4, 2.5e-4, 1.25e-4),
     "rodas5": (2e-3, 1e-3, 5e-4, 2.5e-4),
     "rk4r": (2e-3, 1e-3, 5e-4, 2.5e-4),      # within its event memory: rk4's steps (tests/test_rk4r.py: long ones)
+    "rk4w": (4e-5, 2e-5, 1e-5, 5e-6),        # W steps of 16 h = 0.64-0.08 ms: asymptotic for the wall mode (311 rad/s)
 }
 
 
@@ -51,7 +52,7 @@ def disc_error(U, V):
 
 
 def fixed(method, h):
-    if method in ("rk4", "rk4r"):
+    if method in ("rk4", "rk4r", "rk4w"):
         return SolverOptions(method, dt=h)
     return SolverOptions(method, rtol=0.9, atol=1e9, dt=h, h_max=h)
 
@@ -91,12 +92,20 @@ def test_declared_order_on_smooth_contact(rolling, method):
     prob, u0, ref = rolling
     p = METHOD_ORDER[method]
     errs = []
-    for h in STEPS[method]:
-        tr = solve(prob, 0.0, u0, T, 10.0, fixed(method, h))
-        assert tr.status == 0
-        assert tr.stats["accepted_steps"] == round(T / h) and tr.stats["rejected_steps"] == 0
-        assert tr.stats["located_events"] == 0
-        errs.append(disc_error(tr.u, ref.u))
+    memory = prob.args.steps.memory[0]
+    if method == "rk4w":
+        prob.args.steps.memory[0] = 0.0     # its W steps from the start (else rk4's steps within the memory)
+    try:
+        for h in STEPS[method]:
+            tr = solve(prob, 0.0, u0, T, 10.0, fixed(method, h))
+            assert tr.status == 0
+            # rk4w: the 0.1 s output intervals cut into W steps of at most 16 h (its cap), not h
+            steps = round(10 * T) * math.ceil(0.1 / (16 * h) - 1e-9) if method == "rk4w" else round(T / h)
+            assert tr.stats["accepted_steps"] == steps and tr.stats["rejected_steps"] == 0
+            assert tr.stats["located_events"] == 0
+            errs.append(disc_error(tr.u, ref.u))
+    finally:
+        prob.args.steps.memory[0] = memory
     slope = np.polyfit(np.log(STEPS[method]), np.log(errs), 1)[0]
     assert p - 0.3 <= slope <= p + 0.8, (method, slope, errs)
     # and the last halving alone is not below the order either

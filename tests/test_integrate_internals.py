@@ -11,6 +11,7 @@ import importlib
 import inspect
 import math
 import pkgutil
+import copy
 import sys
 import textwrap
 
@@ -23,7 +24,7 @@ from drillwhirl.integrate import kernels, solver as solve_mod, specialise, steps
 from drillwhirl.integrate.solver import Problem, SolverOptions, solve
 from drillwhirl.integrate.tableaus import METHOD_ORDER, TABLEAUS, ExplicitTableau, RosenbrockTableau
 
-DECLARED = {"rk4": (4, None), "dopri5": (5, 4), "rosw3": (3, 2), "rodas5": (5, 4), "rk4r": (4, None)}
+DECLARED = {"rk4": (4, None), "dopri5": (5, 4), "rosw3": (3, 2), "rodas5": (5, 4), "rk4r": (4, None), "rk4w": (3, 2)}
 
 
 # ----------------------------------------------------------------------------- tableaus
@@ -43,11 +44,11 @@ def test_tableaus_are_named_and_carry_their_orders():
 
 
 def test_one_registry_of_methods():
-    assert solve_mod.METHODS == tuple(TABLEAUS) == ("rk4", "dopri5", "rosw3", "rodas5", "rk4r")
+    assert solve_mod.METHODS == tuple(TABLEAUS) == ("rk4", "dopri5", "rosw3", "rodas5", "rk4r", "rk4w")
     assert solve_mod.METHOD_ORDER is tableaus.METHOD_ORDER
     assert tableaus.ROSENBROCK_TABLEAUS == {k: TABLEAUS[k] for k in ("rosw3", "rodas5")}
     for name, (order, _) in DECLARED.items():
-        kw = {"dt": 1e-3} if name in ("rk4", "rk4r") else {}
+        kw = {"dt": 1e-3} if name in ("rk4", "rk4r", "rk4w") else {}
         assert SolverOptions(name, **kw).order == order
 
 
@@ -115,7 +116,13 @@ def test_specialise_rewrites_every_kernel():
     defs = {n.name: [a.arg for a in n.args.args] for n in tree.body if isinstance(n, ast.FunctionDef)}
     expected = _kernels_of_package()
     assert {"run_rk4", "run_adaptive", "_step", "_illinois", "_locate", "_land"} <= set(expected)
-    assert defs == expected
+    clones = {k: v for k, v in defs.items() if "__" in k}
+    assert {k: v for k, v in defs.items() if k not in clones} == expected
+    # rk4w's W step: the Rosenbrock step bound to the model's contact-frame callables
+    assert clones == {"_rb_step__chart_rhs_chart_wprep_chart_wsolve": expected["_rb_step"]}
+    clone = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name in clones)
+    called = {c.func.id for c in ast.walk(clone) if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)}
+    assert {"chart_rhs", "chart_wprep", "chart_wsolve"} <= called and not {"rhs", "wprep", "wsolve"} & called
     for node in tree.body:
         if isinstance(node, ast.FunctionDef):
             assert any("cache=True" in ast.unparse(d) for d in node.decorator_list), node.name
@@ -123,13 +130,28 @@ def test_specialise_rewrites_every_kernel():
     assert set(expected) <= set(vars(S))
 
 
+def _defs(*sources):
+    return {n.name: n for n in (ast.parse(s).body[0] for s in sources)}
+
+
 def test_specialise_refuses_a_callable_passed_under_another_name():
-    node = ast.parse("def f(rhs, x):\n    g(x, my_rhs)\n").body[0]
+    kernels = _defs("def f(rhs, x):\n    g(x, my_rhs)\n", "def g(x, rhs):\n    rhs(x)\n")
     with pytest.raises(RuntimeError, match="another name"):
-        specialise._Strip({"f": 1, "g": 1}).visit(node)
-    node = ast.parse("def f(rhs, x):\n    helper(rhs, x)\n").body[0]
+        specialise._Strip(kernels, {}).visit(kernels["f"])
+    kernels = _defs("def f(rhs, x):\n    helper(rhs, x)\n")
     with pytest.raises(RuntimeError, match="not a kernel"):
-        specialise._Strip({"f": 1}).visit(node)
+        specialise._Strip(kernels, {}).visit(kernels["f"])
+
+
+def test_specialise_clones_a_kernel_called_with_other_callables():
+    kernels = _defs("def f(rhs, chart_rhs, x):\n    g(chart_rhs, x)\n    g(rhs, x)\n", "def g(rhs, x):\n    rhs(x)\n")
+    clones = {}
+    f = specialise._Strip(kernels, clones).visit(copy.deepcopy(kernels["f"]))
+    assert ast.unparse(f).splitlines()[1:] == ["    g__chart_rhs(x)", "    g(x)"]
+    assert list(clones) == ["g__chart_rhs"]
+    g = specialise._Strip(kernels, clones).visit(clones["g__chart_rhs"])
+    assert ast.unparse(g).splitlines()[1:] == ["    chart_rhs(x)"]
+    assert [a.arg for a in g.args.args] == ["x"]
 
 
 # ----------------------------------------------------------------------------- events
@@ -184,6 +206,24 @@ def wsolve(work, r, out, args):
     M = work[0]
     out[0] = M[0, 0] * r[0] + M[0, 1] * r[1]
     out[1] = M[1, 0] * r[0] + M[1, 1] * r[1]
+
+
+# rk4w: the identity chart, and W steps of 50 ms in free flight (exact there: a parabola)
+@njit
+def chart(t, u, f, args, v, fv, direction):
+    v[0], v[1] = u[0], u[1]
+    if direction > 0:
+        fv[0], fv[1] = f[0], f[1]
+
+
+@njit
+def chart_step(t, u, f, args):
+    return 0.05 if args[0][0] <= 0.0 else 0.0
+
+
+chart_rhs = rhs
+chart_wprep = wprep
+chart_wsolve = wsolve
 '''
 BOUNCE_MODULE = "drillwhirl_test_bounce_" + hashlib.sha256(BOUNCE_SOURCE.encode()).hexdigest()[:8]
 X0 = 1.0
@@ -203,7 +243,9 @@ def bounce(tmp_path_factory):
 def _bounce_problem(m, module):
     args = (np.zeros(1), np.zeros((8, 3)))
     return Problem(rhs=m.rhs, switch=m.switch, guard=m.guard, freeze=m.freeze, args=args, n_switch=1,
-                   scale=np.ones(2), wprep=m.wprep, wsolve=m.wsolve, work=np.zeros((1, 2, 2)), module=module)
+                   scale=np.ones(2), wprep=m.wprep, wsolve=m.wsolve, work=np.zeros((1, 2, 2)), module=module,
+                   chart=m.chart, chart_step=m.chart_step, chart_rhs=m.chart_rhs, chart_wprep=m.chart_wprep,
+                   chart_wsolve=m.chart_wsolve)
 
 
 def _exact_events(m):
@@ -219,7 +261,8 @@ def _exact_events(m):
 
 @pytest.mark.parametrize("path", ["generic", "specialised"])
 @pytest.mark.parametrize("options", [SolverOptions("rk4", dt=1e-3), SolverOptions("dopri5", rtol=1e-10, atol=1e-10),
-                                     SolverOptions("rodas5", rtol=1e-10, atol=1e-10)], ids=lambda o: o.method)
+                                     SolverOptions("rodas5", rtol=1e-10, atol=1e-10), SolverOptions("rk4w", dt=1e-3)],
+                         ids=lambda o: o.method)
 def test_events_land_on_a_known_crossing(bounce, path, options):
     prob = _bounce_problem(bounce, None if path == "generic" else BOUNCE_MODULE)
     t1, v1, t2 = _exact_events(bounce)
@@ -233,8 +276,12 @@ def test_events_land_on_a_known_crossing(bounce, path, options):
     # ... which for free fall is the exact one (every method here is exact for a parabola)
     assert abs(t_on - t1) < 1e-12 and abs(v_on - v1) < 1e-10
     # the release follows the numerical oscillation in contact (rk4 at ωh = 0.1: ~3e-8 s)
-    assert abs(t_off - t2) < (1e-7 if options.method == "rk4" else 1e-10)
+    assert abs(t_off - t2) < (1e-7 if options.method in ("rk4", "rk4w") else 1e-10)
     assert v_off > 0.0
+    if options.method == "rk4w":
+        # its W steps (free flight) were taken, the one across the onset discarded and redone by RK4
+        assert tr.stats["rejected_steps"] >= 1
+        assert tr.stats["accepted_steps"] < 0.3 * 0.6 / 1e-3
 
 
 def test_specialised_module_is_rewritten_for_a_new_model_source(bounce, tmp_path):

@@ -63,7 +63,8 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
 
     With ``w_steps`` (``rk4w``) the model's ``chart_step`` is asked too, at the start of
     every output interval: where it allows a longer step than ``step_limit``, the
-    interval is cut the same way by that limit and each step is the Rosenbrock-W step of
+    interval is cut the same way by that limit (≤ REGIME_MAX_RATIO·m_min·h too, so the
+    method converges as h → 0) and each step is the Rosenbrock-W step of
     ``tab`` (ROS34PW2, order 3, L-stable) taken in the model's ``chart``, from the x, y
     state and back (:func:`_chart_w_step`).  A W step whose switching functions change
     sign between its ends (an onset, a release), or that fails, is discarded, and the
@@ -98,11 +99,10 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
             mlim = float(min(REGIME_MAX_RATIO * m_min, stride))
             wmode = False
             if w_steps:
-                lw = chart_step(t, u, args)
+                lw = chart_step(t, u, f0, args)
                 if lw > lim and lw > m_min * h:
-                    lim = lw
+                    lim = lw                    # W steps: at most 16 dt as well (convergence as dt -> 0)
                     wmode = True
-                    mlim = float(stride)
             if lim < mlim * h:
                 mlim = max(float(m_min), lim / h)
             nsub = int(np.ceil(stride / mlim))      # mean step ≤ the limit, each within a grid step of it

@@ -28,13 +28,13 @@ callables; they know nothing about drillstrings.  The contract of the callables:
     in.  The model may accumulate diagnostics from it (e.g. contact onsets, time in
     contact, largest force); it must not change anything ``rhs`` reads.
     :func:`no_monitor` does nothing.
-``chart(t, u, f, args, v, fv, direction)``, ``chart_rhs``, ``chart_wprep``, ``chart_wsolve``, ``chart_step(t, u, args) -> float``
+``chart(t, u, f, args, v, fv, direction)``, ``chart_rhs``, ``chart_wprep``, ``chart_wsolve``, ``chart_step(t, u, f, args) -> float``
     (``rk4w`` only) a change of coordinates in which the model's stiff part has a fixed
     direction (frozen with the mode over a step): ``direction`` > 0 maps (u, f) to
     (v, fv), ``direction`` ≤ 0 maps a state v back to u.  ``chart_rhs``, ``chart_wprep``
     and ``chart_wsolve`` are ``rhs``, ``wprep`` and ``wsolve`` of the system in that
     frame.  ``chart_step`` is the largest linearly implicit step [s] the model allows
-    from (t, u) in that frame, 0 where none should be taken (then the ``rk4r`` steps
+    from (t, u) (f = f(t, u)) in that frame, 0 where none should be taken (then the ``rk4r`` steps
     are).  :func:`no_chart`, :func:`no_chart_rhs`, :func:`no_chart_step` for models
     without one.
 ``step_limit(t, u, args) -> float``
@@ -129,7 +129,7 @@ def no_chart_rhs(t, v, args, dv):
 
 
 @njit(cache=True)
-def no_chart_step(t, u, args):
+def no_chart_step(t, u, f, args):
     """A ``chart_step`` that never allows a W step."""
     return 0.0
 

@@ -16,7 +16,7 @@ import numpy as np
 from ..errors import InputError
 from ..schema import Validated, option
 from . import fixed, kernels
-from .tableaus import METHOD_ORDER, TABLEAUS, RosenbrockTableau
+from .tableaus import GRID_METHODS, METHOD_ORDER, TABLEAUS, RosenbrockTableau
 
 METHODS = tuple(TABLEAUS)
 
@@ -154,7 +154,7 @@ STATUS_TEXT = {
 }
 
 
-FIXED_STEP = ("rk4", "rk4r", "rk4w")
+FIXED_STEP = GRID_METHODS
 """The methods on a grid of base steps (driver :func:`.fixed.run_rk4`)."""
 
 RK4R_SUBDIVISION = 8

@@ -103,8 +103,8 @@ class _Strip(ast.NodeTransformer):
             for p, a in zip(params, node.args):
                 if p in CALLABLES:
                     if not (isinstance(a, ast.Name) and a.id in CALLABLES):
-                        raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes "
-                                           f"{ast.unparse(a)} as its callable {p}, not one of {CALLABLES} "
+                        raise RuntimeError(f"specialise: a call of kernel {node.func.id} passes a callable under "
+                                           f"another name than {CALLABLES}: {ast.unparse(a)} as its {p} "
                                            f"(line {node.lineno})")
                     if a.id != p:
                         binding[p] = a.id

@@ -154,4 +154,9 @@ the W steps' 3 (its RK4 steps have 4)."""
 METHOD_ORDER = {name: tab.order for name, tab in TABLEAUS.items()}
 """Declared (global) order of each method; tested in ``tests/test_core_integrators.py``."""
 
-ROSENBROCK_TABLEAUS = {name: tab for name, tab in TABLEAUS.items() if isinstance(tab, RosenbrockTableau)}
+GRID_METHODS = ("rk4", "rk4r", "rk4w")
+"""The methods on a grid of base steps (the fixed-grid driver); the others are adaptive."""
+
+ROSENBROCK_TABLEAUS = {name: tab for name, tab in TABLEAUS.items()
+                       if isinstance(tab, RosenbrockTableau) and name not in GRID_METHODS}
+"""The adaptive Rosenbrock methods."""

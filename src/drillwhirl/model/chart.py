@@ -45,6 +45,7 @@ from .layout import state_offsets
 
 W_FORCING = 2.0     # rk4w: radians of the unbalance forcing, seen in the contact frame, per step at most
 W_FREE = 1.5        # rk4w: h × the fastest free (torsional or lateral) angular frequency at most
+W_RINGING = 0.5     # rk4w: wall-mode ringing amplitude at most this fraction of the penetration
 LU_TINY = 1e-12     # a pivot below this (the operator is ~I + O(h²k_s/M̃)) refuses the step
 
 
@@ -143,7 +144,7 @@ def _force_rows(A, row, per_fn, per_ft, ks, cs, cf, R):
     A[row, 5] -= per_ft * cf * R
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def chart_wprep(t, v, f, hg, args, work, dfdt):
     """Factorise, per pushing disc, I − hg J of the contact-frame rates (see the module
     docstring) into ``args.chart_lu``; ∂f/∂t is taken as 0 (allowed for a W-method).
@@ -254,22 +255,26 @@ def chart_wsolve(work, r, out, args):
             out[o.theta_rate + i] = b[5]
 
 
-@njit(cache=True)
-def chart_step(t, u, args):
-    """The largest contact-frame W step [s] from (t, u) (``rk4w``), 0 where it is not
-    taken.
+@njit(cache=True, inline="always")
+def chart_step(t, u, f, args):
+    """The largest contact-frame W step [s] from (t, u), f = f(t, u) (``rk4w``), 0 where
+    none is taken.
 
     * 0 within ``args.steps.memory`` of the last located crossing (impacts, bouncing,
-      releases, a speed step's start: RK4 at the base step there, as ``rk4``) and
-      whenever a disc with a wall is not pushing (free flight and mixed states:
-      ``rk4r``'s rules);
+      releases, a speed step's start: RK4 at the base step there, as ``rk4``), whenever
+      a disc with a wall is not pushing (free flight and mixed states: ``rk4r``'s rules),
+      and while a pushing disc rings on the wall: the W step is L-stable and damps the
+      wall mode within a step, which is right only where that mode is quasi-static.  The
+      ringing amplitude A = √((v̇_r/ω_c²)² + (v_r/ω_c)²) (v̇_r/ω_c² is the distance to the
+      quasi-static radius) must be ≤ W_RINGING × the penetration ρ − δ, so that the
+      ringing cannot take the disc off the wall (which the frozen pushing mode would
+      hide inside a long step);
     * else the smallest over the discs of W_FORCING / |Ω − φ̇| (the unbalance forcing as
-      the contact frame sees it: Ω the spin, φ̇ the whirl) and W_FREE / ω_free, with
-      ω_free the fastest free lateral or torsional mode (``args.steps.free_rate``).
+      the contact frame sees it: Ω the spin, φ̇ the whirl; the inertia coupling of the
+      wall force through m e turns at that rate, and the W operator is frozen over the
+      step) and W_FREE / ω_free, ω_free the fastest free lateral or torsional mode.
     """
     rule = args.steps
-    if t - rule.last_event[0] < rule.memory[0]:
-        return 0.0
     tab = args.table
     drive = args.drive
     mode = args.contact_mode
@@ -277,17 +282,29 @@ def chart_step(t, u, args):
     o = state_offsets(n)
     psid = drive.omega0[0] + drive.alpha[0] * (t - drive.t0[0])
     lim = W_FREE / rule.free_rate[0] if rule.free_rate[0] > 0.0 else 1e300
+    if t - rule.last_event[0] < rule.memory[0]:
+        lim = 0.0
     pushing = 0
     for i in range(n):
-        if tab.contact_on[i] <= 0.0:
-            continue
-        if mode[i] <= 0.0:
-            return 0.0
-        pushing += 1
-        x = u[o.x + i]
-        y = u[o.y + i]
-        whirl = (x * u[o.vy + i] - y * u[o.vx + i]) / (x * x + y * y)
-        rel = abs(psid + u[o.theta_rate + i] - whirl)
-        if rel > 0.0:
-            lim = min(lim, W_FORCING / rel)
+        if tab.contact_on[i] > 0.0:
+            if mode[i] > 0.0:
+                pushing += 1
+                x = u[o.x + i]
+                y = u[o.y + i]
+                r2 = x * x + y * y
+                rho = math.sqrt(r2)
+                c = x / rho
+                s = y / rho
+                vr = c * u[o.vx + i] + s * u[o.vy + i]
+                vt = -s * u[o.vx + i] + c * u[o.vy + i]
+                ar = c * f[o.vx + i] + s * f[o.vy + i] + vt * vt / rho         # v̇_r
+                wc = tab.wall_rate[i]
+                ring = (ar / (wc * wc)) ** 2 + (vr / wc) ** 2
+                if ring > (W_RINGING * (rho - tab.clearance[i])) ** 2:
+                    lim = 0.0
+                rel = abs(psid + u[o.theta_rate + i] - vt / rho)
+                if rel > 0.0:
+                    lim = min(lim, W_FORCING / rel)
+            else:
+                lim = 0.0
     return lim if pushing > 0 else 0.0
