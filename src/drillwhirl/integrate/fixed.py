@@ -95,13 +95,15 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
         if m_min > 1:
             # the model's limit, asked once per output interval (and reset after every event):
             # the fewest steps of at most that many grid steps, as equal as the grid allows
-            lim = step_limit(t, u, args)
             mlim = float(min(REGIME_MAX_RATIO * m_min, stride))
-            wmode = False
-            if w_steps:
-                lw = chart_step(t, u, f0, args)
+            lw = chart_step(t, u, f0, args) if w_steps else 0.0
+            wmode = lw >= mlim * h          # W steps of the cap (16 dt: convergence as dt -> 0): nothing is longer
+            if wmode:
+                lim = lw
+            else:
+                lim = step_limit(t, u, args)
                 if lw > lim and lw > m_min * h:
-                    lim = lw                    # W steps: at most 16 dt as well (convergence as dt -> 0)
+                    lim = lw
                     wmode = True
             if lim < mlim * h:
                 mlim = max(float(m_min), lim / h)

@@ -118,6 +118,8 @@ def chart(t, u, f, args, v, fv, direction):
             s = y / rho
             v[o.x + i] = rho
             v[o.y + i] = math.atan2(y, x)
+            args.chart_lu[n + i, 2, 0] = c          # n̂ at the step start, for chart_wprep
+            args.chart_lu[n + i, 2, 1] = s
             v[o.vx + i] = c * u[o.vx + i] + s * u[o.vy + i]
             v[o.vy + i] = -s * u[o.vx + i] + c * u[o.vy + i]
     contact_frame_rates(v, u, args, fv)
@@ -148,6 +150,8 @@ def _force_rows(A, row, per_fn, per_ft, ks, cs, cf, R):
 def chart_wprep(t, v, f, hg, args, work, dfdt):
     """Factorise, per pushing disc, I − hg J of the contact-frame rates (see the module
     docstring) into ``args.chart_lu``; ∂f/∂t is taken as 0 (allowed for a W-method).
+    Called at the step start right after :func:`chart`, whose n̂ it reuses (cos and sin of
+    φ to round-off: any W keeps the W-method's order).
     Returns False if a pivot is below :data:`LU_TINY`."""
     tab = args.table
     drive = args.drive
@@ -188,8 +192,8 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
         slip = ((psid + v[o.theta_rate + i]) * R + vt) / tab.slip_velocity[i]
         dft_dfn = friction_force(slip, 1.0, tab.friction[i])               # ∂F_t/∂F_n
         cf = friction_slope(slip, fn, tab.friction[i], tab.slip_velocity[i])  # −∂F_t/∂V_rel
-        nx = math.cos(v[o.y + i])
-        ny = math.sin(v[o.y + i])
+        nx = args.chart_lu[n + i, 2, 0]         # n̂ = (cos φ, sin φ), kept by chart() at the step start
+        ny = args.chart_lu[n + i, 2, 1]
         a = psi + v[o.theta + i] + tab.phase[i]
         sa = math.sin(a)
         ca = math.cos(a)
