@@ -8,8 +8,8 @@
     best of each is reported (other processes on a shared machine only ever slow a run
     down); the scaling is the median over the rounds of cells/s(2 workers) / cells/s(1
     worker) measured in the same round.
-(c) The method ratio (issue 14): the cells of (a) with rk4 (today's default) and with
-    ``--method`` (default rk4r) on the same two local workers, interleaved ``--repeats``
+(c) The method ratio (issue 14): the cells of (a) with rk4 (the reference) and with
+    ``--method`` (default rk4w) on the same two local workers, interleaved ``--repeats``
     times, best of each; the ratio of cells/s, and the regime of every cell and disc
     compared.  Must: ratio ≥ 2 and every regime the same (exit status 1 otherwise).
 (b) The 20 x 20 rotary speed x hook load map of the five-stabiliser string (preset
@@ -175,7 +175,7 @@ def main() -> None:
     ap.add_argument("--json", default=None, help="write the figures as JSON here")
     ap.add_argument("--repeats", type=int, default=3, help="repetitions of (a) and (c)")
     ap.add_argument("--skip-c", action="store_true")
-    ap.add_argument("--method", default="rk4r", help="(c): the method against rk4")
+    ap.add_argument("--method", default="rk4w", help="(c): the method against rk4")
     a = ap.parse_args()
     res = {"cpu_count": os.cpu_count()}
     good = True

@@ -1,7 +1,7 @@
 """Speed and accuracy of the two-disc whirl core (issues 2 and 14).
 
 (a) 200 s at a fixed 0.25 Hz in rolling contact.  drillwhirl's methods (rk4 at the
-    automatic step, rk4r, rodas5) and SciPy ``solve_ivp`` (RK45, LSODA, Radau) on the same
+    automatic step, rk4r, rk4w, rodas5) and SciPy ``solve_ivp`` (RK45, LSODA, Radau) on the same
     physical model: the SciPy right-hand side applies the wall's physical (clipped) law,
     the contact mode set from the state's own switching function at every call, so no
     frozen mode is left over from another run; Radau gets the exact Jacobian.  Matched
@@ -13,7 +13,7 @@
 (b) The paper's whole §2 programme: mode 1 over 0.096→0.4 Hz and mode 2 over
     0.57→0.96 Hz, each run-up then run-down, 0.0016 Hz steps, 500 s dwell (≈ 435,000 s
     simulated), the two modes in two worker processes, for rk4 at the automatic step
-    (3.4 ms, today's default, the baseline), ``--method`` (default rk4r) and rk4 at half the
+    (3.4 ms, the reference and baseline), ``--method`` (default rk4w) and rk4 at half the
     automatic step (1.7 ms), all in this run.  Printed: wall time of each (and the CPU time
     of its jobs: the machine is shared), the ratio to the baseline, and the accuracy
     criterion of :mod:`criterion` against both rk4 runs.  Must: the criterion holds
@@ -84,6 +84,7 @@ def part_a(T: float = 200.0) -> bool:
     drill = (("rk4 (dt/2, reference)", SolverOptions("rk4", dt=dt / 2)),
              (f"rk4 (dt {dt * 1e3:.2f} ms)", SolverOptions("rk4", dt=dt)),
              ("rk4r (dt as rk4)", SolverOptions("rk4r", dt=dt)),
+             ("rk4w (dt as rk4)", SolverOptions("rk4w", dt=dt)),
              ("rodas5 (rtol 1e-6)", SolverOptions("rodas5", rtol=1e-6, atol=1e-6)))
     for label, opts in drill:
         solve(prob, 0.0, u0, 1.0, 20, opts)                  # compile / load the cache
@@ -219,7 +220,7 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--skip-a", action="store_true")
     p.add_argument("--skip-b", action="store_true")
-    p.add_argument("--method", default="rk4r", help="the strategy judged in (b) (default rk4r)")
+    p.add_argument("--method", default="rk4w", help="the strategy judged in (b) (default rk4w)")
     p.add_argument("--max-wall", type=float, default=None, help="(b): the method's wall time must not exceed this [s]")
     p.add_argument("--steps-every", type=int, default=1, help="(b): coarser programme, K x the speed step (quick look)")
     p.add_argument("--out", default=None)
