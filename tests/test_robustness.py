@@ -63,7 +63,7 @@ BAD_TOML = [
     (_edit("start_hz = 0.096", "start_hz = 0.5"), "sweep.start_hz"),
     (_edit("dwell_s = 500.0", "dwell_s = 0.0"), "sweep.dwell_s"),
     (_edit('direction = "up-down"', 'direction = "sideways"'), "sweep.direction"),
-    (_edit('method = "rk4"', 'method = "euler"'), "run.method"),
+    (_edit('method = "rk4w"', 'method = "euler"'), "run.method"),
     (_edit('dt_s = "auto"', "dt_s = -0.001"), "run.dt_s"),
     (_edit("samples_per_s = 20.0", "samples_per_s = 1.0"), "run.save_samples_per_s"),
     (_edit("settle_fraction = 0.5", "settle_fraction = 1.0"), "run.settle_fraction"),

@@ -15,7 +15,7 @@ xarray Datasets written to netCDF.
 >>> dw.lateral_modes(case.chain).frequency_hz.round(3).tolist()
 [0.155, 0.712]
 >>> case.contact.slip_velocity, case.run.solver.method
-(0.01, 'rk4')
+(0.01, 'rk4w')
 >>> steps = dw.stepped(0.10, 0.12, 0.01, 200.0)
 >>> [round(s.speed_hz, 6) for s in steps]
 [0.1, 0.11, 0.12]

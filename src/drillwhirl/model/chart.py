@@ -46,6 +46,8 @@ from .layout import state_offsets
 W_FORCING = 2.0     # rk4w: radians of the unbalance forcing, seen in the contact frame, per step at most
 W_FREE = 1.5        # rk4w: h × the fastest free (torsional or lateral) angular frequency at most
 W_RINGING = 0.5     # rk4w: wall-mode ringing amplitude at most this fraction of the penetration
+W_FREE_SLIDING = 0.5  # rk4w: W_FREE while a pushing disc slides (|slip| > W_SLIDING_SLIP V_0: friction saturated)
+W_SLIDING_SLIP = 3.0
 LU_TINY = 1e-12     # a pivot below this (the operator is ~I + O(h²k_s/M̃)) refuses the step
 
 
@@ -276,7 +278,11 @@ def chart_step(t, u, f, args):
     * else the smallest over the discs of W_FORCING / |Ω − φ̇| (the unbalance forcing as
       the contact frame sees it: Ω the spin, φ̇ the whirl; the inertia coupling of the
       wall force through m e turns at that rate, and the W operator is frozen over the
-      step) and W_FREE / ω_free, ω_free the fastest free lateral or torsional mode.
+      step) and W_FREE / ω_free, ω_free the fastest free lateral or torsional mode
+      (explicit in the W step), W_FREE_SLIDING / ω_free while a pushing disc slides
+      (|V_rel| > 3 V_0: the friction damper, which steadies the rolling orbit, is then
+      gone; measured: full annular forward rub, 20× the unbalance at 0.3 Hz and
+      μ_d = 0.05, turns into bouncing at h ω_free = 0.87 and is rk4's at 0.5).
     """
     rule = args.steps
     tab = args.table
@@ -309,6 +315,9 @@ def chart_step(t, u, f, args):
                 rel = abs(psid + u[o.theta_rate + i] - vt / rho)
                 if rel > 0.0:
                     lim = min(lim, W_FORCING / rel)
+                slip = (psid + u[o.theta_rate + i]) * tab.radius[i] + vt
+                if abs(slip) > W_SLIDING_SLIP * tab.slip_velocity[i] and rule.free_rate[0] > 0.0:
+                    lim = min(lim, W_FREE_SLIDING / rule.free_rate[0])
             else:
                 lim = 0.0
     return lim if pushing > 0 else 0.0

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
+from ..integrate.tableaus import GRID_METHODS
 from ..model.chain import DiscChain
 from ..schema import get_option
 from .options import RunOptions
@@ -90,7 +91,7 @@ class RunBudget:
     spectra_bytes: float           # the stored spectra of every step (they grow with dwell x rate)
     series_bytes: float            # the decimated series of every step (they grow with dwell x save rate)
     file_bytes: float              # the result file
-    integrator_steps: float        # NaN for adaptive methods
+    integrator_steps: float        # NaN for adaptive methods; an upper bound for rk4r and rk4w
     longest_dwell_s: float
     samples_per_s: float
     save_samples_per_s: float
@@ -138,7 +139,8 @@ def estimate_run(chain: DiscChain, steps: tuple[SpeedStep, ...], options: RunOpt
     spectra = bins * 8.0 * 1.5                              # float64 per step, float32 in the Dataset
     file_ = saved * (4 * n + 3) * 8.0 + bins * 4.0
     dt = options.solver.dt
-    integ = total / dt if (options.solver.method == "rk4" and dt) else math.nan
+    # rk4: exactly; rk4r and rk4w: an upper bound (their steps are 1-16 base steps long)
+    integ = total / dt if (options.solver.method in GRID_METHODS and dt) else math.nan
     return RunBudget(n, len(steps), total, longest * fs * n * STEP_BYTES_PER_SAMPLE_DISC, spectra, series, file_,
                      integ, longest, fs, save)
 
