@@ -74,8 +74,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from .events import MAX_SPLITS, _force_sign, _interior, _land, _locate, _record, _start_record
-from .steps import DOPRI5, DP5_EMBEDDED_ORDER, DP5_STAGES, RK4, ROSENBROCK, _step
+from .events import _force_sign, _interior, _land, _locate, _record, _start_record
+from .steps import DOPRI5, DP5_EMBEDDED_ORDER, DP5_STAGES, ROSENBROCK, _step
 
 OK, NONFINITE, GUARD, MAXSTEPS, UNDERFLOW = 0, 1, 2, 3, 4
 ST_ACCEPTED, ST_REJECTED, ST_RHS, ST_EVENTS, ST_H, ST_T = 0, 1, 2, 3, 4, 5
