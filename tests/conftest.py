@@ -26,6 +26,18 @@ def paper_chain(paper_case):
 
 
 @pytest.fixture(scope="session")
+def conservative_chain(paper_chain):
+    """The Table 1 chain with every damper, the friction and the drive spring off (its
+    energy is conserved: the energy tests of rk4, rk4r and rk4w)."""
+    import numpy as np
+
+    from drillwhirl.model.chain import chain_stiffness
+
+    return paper_chain.with_(lateral_damping=np.zeros(2), torsional_damping=np.zeros(2),
+                             torsional_stiffness=chain_stiffness([0.0, 0.0], [0.5])).with_contact(damping=0.0, friction=0.0)
+
+
+@pytest.fixture(scope="session")
 def mode1_updown(paper_case):
     """Coarse mode-1 study (run-up then run-down), the sweep Dataset."""
     from drillwhirl.sweep.programme import SweepSpec

@@ -22,11 +22,9 @@ bound 5.5: the fit over 5 steps (factor 4 in dt) has an uncertainty of about ±0
 import math
 
 import numpy as np
-import pytest
 
 from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
-from drillwhirl.model.chain import chain_stiffness
 from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import energy, observe
 
@@ -64,12 +62,6 @@ def run(chain, dt, T, alpha=0.0, samples_per_s=100.0, method="rk4"):
 
 def slope(dts, errs):
     return float(np.polyfit(np.log(dts), np.log(errs), 1)[0])
-
-
-@pytest.fixture(scope="module")
-def conservative_chain(paper_chain):
-    return paper_chain.with_(lateral_damping=np.zeros(2), torsional_damping=np.zeros(2),
-                             torsional_stiffness=chain_stiffness([0.0, 0.0], [0.5])).with_contact(damping=0.0, friction=0.0)
 
 
 def test_energy_conserved_through_impacts_at_rk4_rate(conservative_chain):

@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 
 from drillwhirl.integrate.solver import SolverOptions, solve
-from drillwhirl.integrate.tableaus import METHOD_ORDER
+from drillwhirl.integrate.tableaus import GRID_METHODS, METHOD_ORDER
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import observe
@@ -52,7 +52,7 @@ def disc_error(U, V):
 
 
 def fixed(method, h):
-    if method in ("rk4", "rk4r", "rk4w"):
+    if method in GRID_METHODS:
         return SolverOptions(method, dt=h)
     return SolverOptions(method, rtol=0.9, atol=1e9, dt=h, h_max=h)
 

@@ -48,7 +48,7 @@ def test_one_registry_of_methods():
     assert solve_mod.METHOD_ORDER is tableaus.METHOD_ORDER
     assert tableaus.ROSENBROCK_TABLEAUS == {k: TABLEAUS[k] for k in ("rosw3", "rodas5")}
     for name, (order, _) in DECLARED.items():
-        kw = {"dt": 1e-3} if name in ("rk4", "rk4r", "rk4w") else {}
+        kw = {"dt": 1e-3} if name in tableaus.GRID_METHODS else {}
         assert SolverOptions(name, **kw).order == order
 
 

@@ -17,11 +17,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
 
 from drillwhirl.integrate.solver import SolverOptions, solve
 from drillwhirl.model import dynamics as dyn
-from drillwhirl.model.chain import chain_stiffness
 from drillwhirl.model.initial import initial_state
 from drillwhirl.model.layout import split_state
 from drillwhirl.model.observe import energy, observe
@@ -61,12 +59,6 @@ def test_declared_order_on_smooth_contact(paper_chain):
     assert 3.7 <= p <= 4.8, (p, errs)
 
 
-@pytest.fixture(scope="module")
-def conservative_chain(paper_chain):
-    return paper_chain.with_(lateral_damping=np.zeros(2), torsional_damping=np.zeros(2),
-                             torsional_stiffness=chain_stiffness([0.0, 0.0], [0.5])).with_contact(damping=0.0, friction=0.0)
-
-
 def _thrown():
     from test_core_energy import thrown_state
 
@@ -99,14 +91,21 @@ def test_friction_power_never_positive_and_rolling_relation(paper_chain):
     tr = solve(prob, 0.0, u0, 100.0, 20.0, SolverOptions("rk4r", dt=dt))
     assert tr.status == 0
     assert tr.stats["accepted_steps"] < 0.7 * 100.0 / dt          # sustained contact: long steps
+    assert_dissipative_rolling(paper_chain, prob, tr, f)
+
+
+def assert_dissipative_rolling(chain, prob, tr, f):
+    """Friction power ≤ 0 at every sample, W_f never increasing, and the rolling relation
+    whirl = −(R/ρ)·spin (within 1 %, the slip of order V_0) over the second half of ``tr``
+    (rolling backward whirl at the constant drive speed ``f``)."""
     psid = np.full(tr.t.size, 2 * math.pi * f)
     obs = observe(tr.u, 2 * math.pi * f * tr.t, psid, prob.args)
     assert np.all(obs["ft"] * obs["vrel"] <= 0.0)
     assert np.all(np.diff(split_state(tr.u).friction_work) <= 0.0)
-    k = tr.t > 50.0
+    k = tr.t > tr.t[-1] / 2
     q = split_state(tr.u[k])
-    R, d = paper_chain.radius[0], paper_chain.clearance[0]
-    for i in range(2):
+    R, d = chain.radius[0], chain.clearance[0]
+    for i in range(chain.n):
         ang = np.unwrap(np.arctan2(q.y[:, i], q.x[:, i]))
         whirl = (ang[-1] - ang[0]) / (tr.t[k][-1] - tr.t[k][0])
         spin = obs["spin"][k, i].mean()
@@ -116,7 +115,7 @@ def test_friction_power_never_positive_and_rolling_relation(paper_chain):
 
 
 def test_frame_invariance(paper_chain):
-    from test_core_frame import parts, rotate, start
+    from test_core_frame import start
 
     chain = paper_chain.with_(phase=np.array([0.0, 1.1]))
     u0 = start()
@@ -128,10 +127,18 @@ def test_frame_invariance(paper_chain):
         assert tr.status == 0
         return tr
 
-    ref = run(chain, u0, 1e-3)
-    err_est = np.abs(run(chain, u0, 5e-4).u - ref.u)
+    assert_frame_invariant(run, chain, u0, 1e-3)
+
+
+def assert_frame_invariant(run, chain, u0, dt):
+    """``run(chain, u0, dt)`` started rotated by β (state and unbalance phases) is the
+    rotated run, to within the difference between ``dt`` and ``dt/2``, per part."""
+    from test_core_frame import parts, rotate
+
+    ref = run(chain, u0, dt)
+    err_est = np.abs(run(chain, u0, dt / 2).u - ref.u)
     for beta in (0.7, -2.3):
-        rot = run(chain.with_(phase=chain.phase + beta), rotate(u0, beta), 1e-3)
+        rot = run(chain.with_(phase=chain.phase + beta), rotate(u0, beta), dt)
         d = np.abs(rotate(ref.u, beta) - rot.u)
         for names in (("x", "y"), ("theta",), ("vx", "vy", "theta_rate")):
             assert parts(d, *names).max() <= parts(err_est, *names).max()

@@ -18,34 +18,14 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pytest
+
+from test_rk4r import _problem, _slope, assert_dissipative_rolling, assert_frame_invariant
 
 from drillwhirl.integrate.solver import SolverOptions, solve
-from drillwhirl.model import dynamics as dyn
-from drillwhirl.model.chain import chain_stiffness
 from drillwhirl.model.initial import initial_state
 from drillwhirl.model.layout import split_state
-from drillwhirl.model.observe import energy, observe
+from drillwhirl.model.observe import energy
 from drillwhirl.model.stability import auto_time_step
-
-MEMORY = 0.2
-
-
-def _problem(chain, f_hz, psi0=0.0, alpha=0.0, memory=MEMORY):
-    prob = dyn.make_problem(chain, 1.0)
-    dyn.set_drive(prob.args, 0.0, psi0, 2 * math.pi * f_hz, alpha)
-    prob.args.steps.memory[0] = memory
-    return prob
-
-
-def _slope(dts, errs):
-    return float(np.polyfit(np.log(dts), np.log(errs), 1)[0])
-
-
-@pytest.fixture(scope="module")
-def conservative_chain(paper_chain):
-    return paper_chain.with_(lateral_damping=np.zeros(2), torsional_damping=np.zeros(2),
-                             torsional_stiffness=chain_stiffness([0.0, 0.0], [0.5])).with_contact(damping=0.0, friction=0.0)
 
 
 def _energy_error(prob, u0, tr, f, psi0):
@@ -115,25 +95,10 @@ def test_friction_power_never_positive_and_rolling_relation(paper_chain):
     tr = solve(prob, 0.0, u0, 100.0, 20.0, SolverOptions("rk4w", dt=dt))
     assert tr.status == 0
     assert tr.stats["accepted_steps"] < 0.1 * 100.0 / dt          # sustained contact: W steps
-    psid = np.full(tr.t.size, 2 * math.pi * f)
-    obs = observe(tr.u, 2 * math.pi * f * tr.t, psid, prob.args)
-    assert np.all(obs["ft"] * obs["vrel"] <= 0.0)
-    assert np.all(np.diff(split_state(tr.u).friction_work) <= 0.0)
-    k = tr.t > 50.0
-    q = split_state(tr.u[k])
-    R, d = paper_chain.radius[0], paper_chain.clearance[0]
-    for i in range(2):
-        ang = np.unwrap(np.arctan2(q.y[:, i], q.x[:, i]))
-        whirl = (ang[-1] - ang[0]) / (tr.t[k][-1] - tr.t[k][0])
-        spin = obs["spin"][k, i].mean()
-        rho = obs["rho"][k, i].mean()
-        assert abs(whirl / (-(R / rho) * spin) - 1) < 0.01        # rolling with a slip of order V_0
-        assert abs(whirl / (-(R / d) * spin) - 1) < 0.02
+    assert_dissipative_rolling(paper_chain, prob, tr, f)
 
 
 def test_frame_invariance(paper_chain):
-    from test_core_frame import parts, rotate
-
     chain = paper_chain.with_(phase=np.array([0.0, 1.1]))
     f = 0.3
     u0 = initial_state(chain, f, "backward-whirl")
@@ -144,14 +109,7 @@ def test_frame_invariance(paper_chain):
         assert tr.status == 0 and tr.stats["accepted_steps"] < 0.2 * 20.0 / dt
         return tr
 
-    dt = auto_time_step(chain, f)
-    ref = run(chain, u0, dt)
-    err_est = np.abs(run(chain, u0, dt / 2).u - ref.u)
-    for beta in (0.7, -2.3):
-        rot = run(chain.with_(phase=chain.phase + beta), rotate(u0, beta), dt)
-        d = np.abs(rotate(ref.u, beta) - rot.u)
-        for names in (("x", "y"), ("theta",), ("vx", "vy", "theta_rate")):
-            assert parts(d, *names).max() <= parts(err_est, *names).max()
+    assert_frame_invariant(run, chain, u0, auto_time_step(chain, f))
 
 
 def test_no_w_step_while_the_wall_rings(paper_chain):

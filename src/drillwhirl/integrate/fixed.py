@@ -125,7 +125,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
                 if ok:
                     rhs(tg, un, args, f1)
                     switch(tg, un, args, g1)
-                nrhs += RK4_STAGE_RHS + 1
+                nrhs += tab.m.size          # the W stages after the first, and f(t + h)
                 if not ok or _sign_changed(g0, g1):
                     # an onset or a release inside (or a failed step): RK4 at the base step locates it
                     stats[ST_REJECTED] += 1
