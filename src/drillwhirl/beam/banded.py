@@ -24,7 +24,7 @@ matrices; :func:`band_to_dense` converts for cross-checks.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = ["free_numbering", "assemble_banded", "band_to_dense", "dense_to_band", "band_matvec", "band_scale",

@@ -13,7 +13,7 @@ every later crossing of that function): :func:`_start_record`, :func:`_record` a
 """
 from __future__ import annotations
 
-from numba import njit
+from .._jit import njit
 
 from .steps import _step
 
@@ -64,6 +64,16 @@ def _start_record(g0):
     for j in range(g0.size):
         if g0[j] == 0.0:
             g0[j] = -SIDE_TINY
+
+
+@njit(cache=True)
+def _crossed(g0, g1):
+    """Whether any switching function has opposite signs in the records ``g0`` (step
+    start) and ``g1`` (step end): the test :func:`_locate` starts from."""
+    for k in range(g0.size):
+        if g0[k] * g1[k] < 0.0:
+            return True
+    return False
 
 
 @njit(cache=True)

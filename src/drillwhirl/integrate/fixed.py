@@ -5,17 +5,17 @@ the callables' contract is in :mod:`.kernels`.  ``rk4`` takes one base step per 
 ``rk4r`` multiples of it that the model's ``step_limit`` allows, and ``rk4w`` in addition
 linearly implicit Rosenbrock-W steps in the model's ``chart`` (``chart_rhs``, ``chart_wprep``,
 ``chart_wsolve``) where its ``chart_step``
-allows them (:func:`_chart_w_step`).
+allows them.
 """
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
-from .events import MAX_SPLITS, _force_sign, _interior, _land, _locate, _record
+from .events import MAX_SPLITS, _crossed, _force_sign, _interior, _land, _locate, _record
 from .kernels import (OK, RK4_STAGE_RHS, REGIME_MAX_RATIO, ST_ACCEPTED, ST_EVENTS, ST_H, ST_REJECTED, ST_RHS, ST_T,
                       _admissible, _all_finite, _begin)
-from .steps import RK4, _rb_step, _step
+from .steps import RK4, _rb_step, _rk4_step
 
 
 @njit(cache=True)
@@ -26,22 +26,6 @@ def _sign_changed(g0, g1):
         if g1[j] == 0.0 or (g0[j] > 0.0) != (g1[j] > 0.0):
             return True
     return False
-
-
-@njit
-def _chart_w_step(chart_rhs, chart_wprep, chart_wsolve, chart, args, work, tab, t, u, f0, h, B, vq, fq, out, err):
-    """One Rosenbrock-W step of ``tab`` of length ``h`` from (t, u) (x, y frame, f0 = f(t, u))
-    taken in the model's chart: (u, f0) → (v, f_v), the W step of v, back to the x, y
-    state ``out``.  False if the W operator could not be prepared or the new state is not
-    finite (``out`` is then meaningless)."""
-    chart(t, u, f0, args, vq, fq, 1)
-    ns = tab.m.size
-    ok = _rb_step(chart_rhs, chart_wprep, chart_wsolve, args, work, tab, t, vq, fq, h, B[:ns], B[ns], B[ns + 1],
-                  B[ns + 2], B[ns + 3], out, err)
-    for i in range(u.size):
-        vq[i] = out[i]
-    chart(t + h, vq, fq, args, out, fq, -1)
-    return ok and _all_finite(out)
 
 
 @njit
@@ -66,7 +50,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
     interval is cut the same way by that limit (≤ REGIME_MAX_RATIO·m_min·h too, so the
     method converges as h → 0) and each step is the Rosenbrock-W step of
     ``tab`` (ROS34PW2, order 3, L-stable) taken in the model's ``chart``, from the x, y
-    state and back (:func:`_chart_w_step`).  A W step whose switching functions change
+    state and back.  A W step whose switching functions change
     sign between its ends (an onset, a release), or that fails, is discarded, and the
     rest of the output interval is taken by RK4 at m_min grid steps, which locates the
     crossing as ``rk4`` does.  Without ``w_steps`` ``wprep``, ``wsolve``, ``chart``,
@@ -76,6 +60,9 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
     f0 = np.empty(n)
     f1 = np.empty(n)
     B = np.empty((tab.m.size + 4, n))    # RK4: stages k2, k3, k4 and the stage argument; W: its stages
+    k2, k3, k4, ks = B[0], B[1], B[2], B[3]     # (views made once: a view per step costs reference counts)
+    ns = tab.m.size
+    Us, wtmp, wfs, wr, wdfdt = B[:ns], B[ns], B[ns + 1], B[ns + 2], B[ns + 3]
     vq = np.empty(n)              # W steps: the state and its rate in the chart
     fq = np.empty(n)
     err = np.empty(n)             # (no error estimate: untouched)
@@ -120,8 +107,16 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
             tg = t0 + (k * stride + s + m) * h
             if wmode and nsub > 0:
                 hh = tg - t
-                ok = _chart_w_step(chart_rhs, chart_wprep, chart_wsolve, chart, args, work, tab, t, u, f0, hh, B, vq, fq,
-                                   un, err)
+                # the W step in the model's chart: (u, f0) -> (v, f_v), the W step of v, back to the x, y
+                # state un.  Written out here: in a function of its own (or one inlined by Numba), its
+                # call of the W step kept the reference counts of all its arguments, ~0.5 us per step
+                chart(t, u, f0, args, vq, fq, 1)
+                ok = _rb_step(chart_rhs, chart_wprep, chart_wsolve, args, work, tab, t, vq, fq, hh, Us, wtmp, wfs, wr,
+                              wdfdt, un, err)
+                for i in range(n):
+                    vq[i] = un[i]
+                chart(tg, vq, fq, args, un, fq, -1)
+                ok = ok and _all_finite(un)
                 if ok:
                     rhs(tg, un, args, f1)
                     switch(tg, un, args, g1)
@@ -144,12 +139,14 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
             nsplit = 0
             while True:
                 hh = tg - t
-                _step(RK4, rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, B, un, err, f1)
+                _rk4_step(rhs, args, t, u, f0, hh, k2, k3, k4, ks, un)
                 rhs(t + hh, un, args, f1)
                 switch(t + hh, un, args, g1)
                 nrhs += RK4_STAGE_RHS + 1
-                th, kk = _locate(rhs, wprep, wsolve, switch, args, work, tab, t, hh, u, f0, un, f1, g0, g1, B, err,
-                                 ui, gi)
+                th, kk = -1.0, -1
+                if _crossed(g0, g1):        # (the test first: a call of _locate costs reference counts)
+                    th, kk = _locate(rhs, wprep, wsolve, switch, args, work, tab, t, hh, u, f0, un, f1, g0, g1, B, err,
+                                     ui, gi)
                 if kk >= 0 and _interior(th) and nsplit < MAX_SPLITS:
                     # land on the crossing with the RK4 step itself, then start the rest of the step
                     hs, mm = _land(RK4, rhs, wprep, wsolve, switch, args, work, tab, t, hh, th, kk, u, f0, g0, B, un,

@@ -72,10 +72,10 @@ foreign callables (a user's or a test's) run these generic kernels.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
-from .events import _force_sign, _interior, _land, _locate, _record, _start_record
-from .steps import DOPRI5, DP5_EMBEDDED_ORDER, DP5_STAGES, ROSENBROCK, _step
+from .events import _crossed, _force_sign, _interior, _land, _locate, _record, _start_record
+from .steps import DOPRI5, DP5_EMBEDDED_ORDER, DP5_STAGES, ROSENBROCK, _dp5_step, _rb_step
 
 OK, NONFINITE, GUARD, MAXSTEPS, UNDERFLOW = 0, 1, 2, 3, 4
 ST_ACCEPTED, ST_REJECTED, ST_RHS, ST_EVENTS, ST_H, ST_T = 0, 1, 2, 3, 4, 5
@@ -210,7 +210,11 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, monitor, arg
     expo = -1.0 / (q + 1.0)
     f0 = np.empty(n)
     f1 = np.empty(n)
-    B = np.empty((ns + 4, n))
+    B = np.empty((max(ns, DP5_STAGES) + 4, n))
+    # the stage views, made once (a view per step, or a call of the dispatcher steps._step,
+    # costs reference counts of every argument that Numba cannot prune: ~0.4 us per step)
+    d0, d1, d2, d3, d4, d5, d6 = B[0], B[1], B[2], B[3], B[4], B[5], B[6]
+    Us, wtmp, wfs, wr, wdfdt = B[:ns], B[ns], B[ns + 1], B[ns + 2], B[ns + 3]
     un = np.empty(n)
     err = np.empty(n)
     ui = np.empty(n)
@@ -234,7 +238,15 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, monitor, arg
         if t + hh >= t_next - OUT_RTOL * dt_out:
             hh = t_next - t
             landing = True
-        ok = _step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, B, un, err, f1)
+        if method == ADAPTIVE_DOPRI5:
+            _dp5_step(rhs, args, t, u, f0, hh, d0, d1, d2, d3, d4, d5, d6, un, err)
+            for i in range(n):
+                f1[i] = d5[i]           # FSAL: the last stage (k7) is f(t+h, un)
+            ok = True
+        else:
+            ok = _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, hh, Us, wtmp, wfs, wr, wdfdt, un, err)
+            if ok:
+                rhs(t + hh, un, args, f1)
         nrhs += ns - 1
         nsteps += 1
         en = _err_norm(err, u, un, rtol, atol) if ok else np.inf
@@ -250,7 +262,9 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, monitor, arg
                 return UNDERFLOW, k
             continue
         switch(t + hh, un, args, g1)
-        th, kk = _locate(rhs, wprep, wsolve, switch, args, work, tab, t, hh, u, f0, un, f1, g0, g1, B, err, ui, gi)
+        th, kk = -1.0, -1
+        if _crossed(g0, g1):
+            th, kk = _locate(rhs, wprep, wsolve, switch, args, work, tab, t, hh, u, f0, un, f1, g0, g1, B, err, ui, gi)
         event = False
         if kk >= 0 and _interior(th):
             # land on the crossing with the method's own step (it replaces this step)

@@ -181,7 +181,7 @@ def _source(model_module: str) -> str:
         f"# model source sha256 {_fingerprint(model_module)} (a new model source rewrites this file, so that",
         "# Numba recompiles the kernels: it checks only the stamp of this file)",
         "import numpy as np",
-        "from numba import njit",
+        "from drillwhirl._jit import njit",
     ]
     model = importlib.import_module(model_module)
     own = [c for c in CALLABLES if hasattr(model, c)]

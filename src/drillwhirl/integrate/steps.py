@@ -7,7 +7,7 @@ from :mod:`.tableaus`; a Rosenbrock tableau is an argument, read by field name.
 """
 from __future__ import annotations
 
-from numba import njit
+from .._jit import njit
 
 from .tableaus import DP5
 
@@ -90,9 +90,10 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
     n = u.size
     ns = M.size
     hg = h * gam
-    if not wprep(t, u, f0, hg, args, work, dfdt):
-        return False
-    for i in range(ns):
+    # one exit (no early return): an early exit with the reference counts of ``args``
+    # makes Numba keep them, ~0.4 µs per step (measured)
+    ok = wprep(t, u, f0, hg, args, work, dfdt)
+    for i in range(ns if ok else 0):
         if i == 0:
             for k in range(n):
                 r[k] = f0[k] + h * D[0] * dfdt[k]
@@ -114,8 +115,10 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
                         r[k] += c * Us[j, k]
         for k in range(n):
             r[k] *= hg
-        wsolve(work, r, Us[i], args)
-    for k in range(n):
+        wsolve(work, r, fs, args)       # into fs, then copied: a view Us[i] per stage costs
+        for k in range(n):              # reference counts Numba cannot prune around the step
+            Us[i, k] = fs[k]
+    for k in range(n if ok else 0):
         o = u[k]
         e = 0.0
         for i in range(ns):
@@ -123,7 +126,7 @@ def _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, Us, tmp, fs, r, d
             e += E[i] * Us[i, k]
         out[k] = o
         err[k] = e
-    return True
+    return ok
 
 
 # ----------------------------------------------------------------------------- dispatcher

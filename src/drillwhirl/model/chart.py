@@ -38,7 +38,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from .._jit import njit
 
 from ..contact.laws import friction_force, friction_slope, pushing_normal_force
 from .layout import state_offsets
@@ -128,24 +128,23 @@ def chart(t, u, f, args, v, fv, direction):
 
 
 @njit(cache=True, inline="always")
-def _unit_response(b1, b2, b3, sa, ca, ub, im, ij, nx, ny, out):
+def _unit_response(b1, b2, b3, sa, ca, ub, im, ij, nx, ny):
     """(n̂·a, t̂·a, θ̈) of a unit generalised force (b1, b2, b3) through the disc's 3×3
     inertia block (the closed form of :func:`~drillwhirl.model.dynamics.rhs`)."""
     thdd = (b3 + ub * (sa * b1 - ca * b2) * im) * ij
     ax = (b1 + ub * sa * thdd) * im
     ay = (b2 - ub * ca * thdd) * im
-    out[0] = nx * ax + ny * ay
-    out[1] = -ny * ax + nx * ay
-    out[2] = thdd
+    return nx * ax + ny * ay, -ny * ax + nx * ay, thdd
 
 
 @njit(cache=True, inline="always")
-def _force_rows(A, row, per_fn, per_ft, ks, cs, cf, R):
-    """Row ``row`` of J from F_n = k_s(ρ−δ) + c_s v_r and F_t's slope −c_f in v_t + R θ̇."""
-    A[row, 0] += per_fn * ks
-    A[row, 3] += per_fn * cs
-    A[row, 4] -= per_ft * cf
-    A[row, 5] -= per_ft * cf * R
+def _force_rows(lu, i, row, per_fn, per_ft, ks, cs, cf, R):
+    """Row ``row`` of disc i's J (``lu[i]``) from F_n = k_s(ρ−δ) + c_s v_r and F_t's
+    slope −c_f in v_t + R θ̇."""
+    lu[i, row, 0] += per_fn * ks
+    lu[i, row, 3] += per_fn * cs
+    lu[i, row, 4] -= per_ft * cf
+    lu[i, row, 5] -= per_ft * cf * R
 
 
 @njit(cache=True, inline="always")
@@ -154,10 +153,15 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
     docstring) into ``args.chart_lu``; ∂f/∂t is taken as 0 (allowed for a W-method).
     Called at the step start right after :func:`chart`, whose n̂ it reuses (cos and sin of
     φ to round-off: any W keeps the W-method's order).
-    Returns False if a pivot is below :data:`LU_TINY`."""
+    Returns False if a pivot is below :data:`LU_TINY`.
+
+    ``chart_lu`` is indexed in place, never through views of it: a view made inside a
+    loop costs reference-count operations that Numba cannot prune from the W step
+    around it (measured: ~0.5 µs per step)."""
     tab = args.table
     drive = args.drive
     mode = args.contact_mode
+    lu = args.chart_lu
     n = tab.lateral_mass.size
     o = state_offsets(n)
     tau = t - drive.t0[0]
@@ -165,14 +169,13 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
     psid = drive.omega0[0] + drive.alpha[0] * tau
     for k in range(dfdt.size):
         dfdt[k] = 0.0
+    ok = True
     for i in range(n):
         if mode[i] <= 0.0:
             continue
-        A = args.chart_lu[i]
-        g = args.chart_lu[n + i, 0]
         for a in range(6):
             for b in range(6):
-                A[a, b] = 0.0
+                lu[i, a, b] = 0.0
         rho = v[o.x + i]
         vr = v[o.vx + i]
         vt = v[o.vy + i]
@@ -180,85 +183,84 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
         cs = tab.contact_damping[i]
         R = tab.radius[i]
         # kinematics, centripetal and Coriolis terms; rows/columns 0 ρ, 1 φ, 2 θ, 3 v_r, 4 v_t, 5 θ̇
-        A[0, 3] = 1.0
-        A[1, 0] = -vt / (rho * rho)
-        A[1, 4] = 1.0 / rho
-        A[2, 5] = 1.0
-        A[3, 0] = -vt * vt / (rho * rho)
-        A[3, 4] = 2.0 * vt / rho
-        A[4, 0] = vr * vt / (rho * rho)
-        A[4, 3] = -vt / rho
-        A[4, 4] = -vr / rho
+        lu[i, 0, 3] = 1.0
+        lu[i, 1, 0] = -vt / (rho * rho)
+        lu[i, 1, 4] = 1.0 / rho
+        lu[i, 2, 5] = 1.0
+        lu[i, 3, 0] = -vt * vt / (rho * rho)
+        lu[i, 3, 4] = 2.0 * vt / rho
+        lu[i, 4, 0] = vr * vt / (rho * rho)
+        lu[i, 4, 3] = -vt / rho
+        lu[i, 4, 4] = -vr / rho
         # the wall and friction forces through the inertia block
         fn = pushing_normal_force(rho - tab.clearance[i], vr, ks, cs)
         slip = ((psid + v[o.theta_rate + i]) * R + vt) / tab.slip_velocity[i]
         dft_dfn = friction_force(slip, 1.0, tab.friction[i])               # ∂F_t/∂F_n
         cf = friction_slope(slip, fn, tab.friction[i], tab.slip_velocity[i])  # −∂F_t/∂V_rel
-        nx = args.chart_lu[n + i, 2, 0]         # n̂ = (cos φ, sin φ), kept by chart() at the step start
-        ny = args.chart_lu[n + i, 2, 1]
+        nx = lu[n + i, 2, 0]         # n̂ = (cos φ, sin φ), kept by chart() at the step start
+        ny = lu[n + i, 2, 1]
         a = psi + v[o.theta + i] + tab.phase[i]
         sa = math.sin(a)
         ca = math.cos(a)
         ub = tab.unbalance[i]
         im = tab.inv_lateral_mass[i]
         ij = tab.inv_effective_inertia[i]
-        _unit_response(-nx, -ny, 0.0, sa, ca, ub, im, ij, nx, ny, g)       # F_n pushes along −n̂
-        gn0, gn1, gn2 = g[0], g[1], g[2]
-        _unit_response(-ny, nx, R, sa, ca, ub, im, ij, nx, ny, g)          # F_t along t̂, torque R F_t
-        gt0, gt1, gt2 = g[0], g[1], g[2]
-        _force_rows(A, 3, gn0 + gt0 * dft_dfn, gt0, ks, cs, cf, R)    # rows v̇_r, v̇_t, θ̈: per newton
-        _force_rows(A, 4, gn1 + gt1 * dft_dfn, gt1, ks, cs, cf, R)    # of F_n (the friction follows
-        _force_rows(A, 5, gn2 + gt2 * dft_dfn, gt2, ks, cs, cf, R)    # it) and of F_t
+        gn0, gn1, gn2 = _unit_response(-nx, -ny, 0.0, sa, ca, ub, im, ij, nx, ny)   # F_n pushes along −n̂
+        gt0, gt1, gt2 = _unit_response(-ny, nx, R, sa, ca, ub, im, ij, nx, ny)      # F_t along t̂, torque R F_t
+        _force_rows(lu, i, 3, gn0 + gt0 * dft_dfn, gt0, ks, cs, cf, R)    # rows v̇_r, v̇_t, θ̈: per newton
+        _force_rows(lu, i, 4, gn1 + gt1 * dft_dfn, gt1, ks, cs, cf, R)    # of F_n (the friction follows
+        _force_rows(lu, i, 5, gn2 + gt2 * dft_dfn, gt2, ks, cs, cf, R)    # it) and of F_t
         for a in range(6):
             for b in range(6):
-                A[a, b] = -hg * A[a, b]
-            A[a, a] += 1.0
+                lu[i, a, b] = -hg * lu[i, a, b]
+            lu[i, a, a] += 1.0
         for k in range(6):                   # LU without pivoting: the operator is I + O(hg)
-            if not (abs(A[k, k]) > LU_TINY):
-                return False
-            inv = 1.0 / A[k, k]
+            if not (abs(lu[i, k, k]) > LU_TINY):
+                ok = False
+            inv = 1.0 / lu[i, k, k]
             for r in range(k + 1, 6):
-                A[r, k] *= inv
-                fk = A[r, k]
+                lu[i, r, k] *= inv
+                fk = lu[i, r, k]
                 if fk != 0.0:
                     for c2 in range(k + 1, 6):
-                        A[r, c2] -= fk * A[k, c2]
-    return True
+                        lu[i, r, c2] -= fk * lu[i, k, c2]
+    return ok
 
 
 @njit(cache=True, inline="always")
 def chart_wsolve(work, r, out, args):
     """Apply (I − hg J)⁻¹ of :func:`chart_wprep`: the pushing discs' six slots through
-    their LU factors, every other slot unchanged (its row of J is zero)."""
+    their LU factors (``chart_lu[n + i, 1]`` holds the right-hand side, solved in place),
+    every other slot unchanged (its row of J is zero)."""
     mode = args.contact_mode
+    lu = args.chart_lu
     n = args.table.lateral_mass.size
     o = state_offsets(n)
     for k in range(r.size):
         out[k] = r[k]
     for i in range(n):
         if mode[i] > 0.0:
-            A = args.chart_lu[i]
-            b = args.chart_lu[n + i, 1]
-            b[0] = r[o.x + i]
-            b[1] = r[o.y + i]
-            b[2] = r[o.theta + i]
-            b[3] = r[o.vx + i]
-            b[4] = r[o.vy + i]
-            b[5] = r[o.theta_rate + i]
+            b = n + i
+            lu[b, 1, 0] = r[o.x + i]
+            lu[b, 1, 1] = r[o.y + i]
+            lu[b, 1, 2] = r[o.theta + i]
+            lu[b, 1, 3] = r[o.vx + i]
+            lu[b, 1, 4] = r[o.vy + i]
+            lu[b, 1, 5] = r[o.theta_rate + i]
             for k in range(6):
                 for q in range(k + 1, 6):
-                    b[q] -= A[q, k] * b[k]
+                    lu[b, 1, q] -= lu[i, q, k] * lu[b, 1, k]
             for k in range(5, -1, -1):
-                s = b[k]
+                s = lu[b, 1, k]
                 for c2 in range(k + 1, 6):
-                    s -= A[k, c2] * b[c2]
-                b[k] = s / A[k, k]
-            out[o.x + i] = b[0]
-            out[o.y + i] = b[1]
-            out[o.theta + i] = b[2]
-            out[o.vx + i] = b[3]
-            out[o.vy + i] = b[4]
-            out[o.theta_rate + i] = b[5]
+                    s -= lu[i, k, c2] * lu[b, 1, c2]
+                lu[b, 1, k] = s / lu[i, k, k]
+            out[o.x + i] = lu[b, 1, 0]
+            out[o.y + i] = lu[b, 1, 1]
+            out[o.theta + i] = lu[b, 1, 2]
+            out[o.vx + i] = lu[b, 1, 3]
+            out[o.vy + i] = lu[b, 1, 4]
+            out[o.theta_rate + i] = lu[b, 1, 5]
 
 
 @njit(cache=True, inline="always")

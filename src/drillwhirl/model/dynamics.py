@@ -42,7 +42,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 from ..contact.laws import contact_switch, friction_force, normal_force, pushing_normal_force
 from .chain import DiscChain
@@ -247,8 +247,7 @@ def step_limit(t, u, args):
     with rk4 and followed by the small step.
     """
     rule = args.steps
-    if t - rule.last_event[0] < rule.memory[0]:
-        return 0.0
+    near = t - rule.last_event[0] < rule.memory[0]     # (one exit: see monitor)
     tab = args.table
     drive = args.drive
     mode = args.contact_mode
@@ -265,7 +264,7 @@ def step_limit(t, u, args):
             x = u[o.x + i]
             y = u[o.y + i]
             if x * x + y * y > (NEAR_WALL * tab.clearance[i]) ** 2:
-                return 0.0          # free but near the wall: whether and how it touches decides the outcome
+                near = True         # free but near the wall: whether and how it touches decides the outcome
         if tab.contact_on[i] > 0.0 and mode[i] > 0.0:
             x = u[o.x + i]
             y = u[o.y + i]
@@ -284,7 +283,7 @@ def step_limit(t, u, args):
                     lim = min(lim, math.sqrt(math.sqrt(r4)) / tab.wall_rate[i])
             if spin > 0.0:
                 lim = min(lim, 2.0 * math.pi * tab.clearance[i] / (WHIRL_STEPS * spin * tab.radius[i]))
-    return lim
+    return 0.0 if near else lim
 
 
 @njit(cache=True)

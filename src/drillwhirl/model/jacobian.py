@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 from ..contact.laws import friction_force, friction_slope, pushing_normal_force
 from .layout import state_offsets

@@ -31,7 +31,7 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 N_DISC_BLOCKS = 6      # x, y, θ, ẋ, ẏ, θ̇: N values each, in this order; then W_f, W_o
 N_ACCUMULATORS = 2

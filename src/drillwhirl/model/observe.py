@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
+from .._jit import njit
 
 from ..contact.laws import friction_force, normal_force
 from .layout import KernelArgs, split_state, state_offsets
