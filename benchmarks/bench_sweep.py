@@ -14,7 +14,10 @@
     0.57→0.96 Hz, each run-up then run-down, 0.0016 Hz steps, 500 s dwell (≈ 435,000 s
     simulated), the two modes in two worker processes, for rk4 at the automatic step
     (3.4 ms, the reference and baseline), ``--method`` (default rk4w) and rk4 at half the
-    automatic step (1.7 ms), all in this run.  Printed: wall time of each (and the CPU time
+    automatic step (1.7 ms), all in this run, on one Dask cluster of two workers started
+    and warmed up (imports, kernels loaded) before the clocks start: a programme's wall
+    time is that of its two jobs on a running cluster (the start, ~5 s, is printed
+    apart).  Printed: wall time of each (and the CPU time
     of its jobs: the machine is shared), the ratio to the baseline, and the accuracy
     criterion of :mod:`criterion` against both rk4 runs.  Must: the criterion holds
     against both; ``--max-wall S`` also requires the method's wall time ≤ S.
@@ -137,6 +140,10 @@ def part_a(T: float = 200.0) -> bool:
 
 
 # ----------------------------------------------------------------------------- (b)
+TARGET_WALL_S = 20.0    # issue 14's must for the programme's wall time (informational; --max-wall makes it a must)
+GOAL_WALL_S = 10.0      # and its target
+
+
 def _load() -> str:
     try:
         return " ".join(f"{v:.2f}" for v in os.getloadavg())
@@ -164,8 +171,17 @@ def _timed_job(job) -> dict:
     return out
 
 
+def _warm_worker(jobs) -> None:
+    """Run the short warm-up jobs in a worker (imports, kernels loaded from the cache)."""
+    from drillwhirl.study import run_sweep_job
+
+    for job in jobs:
+        run_sweep_job(replace(job, out=job.out.replace(".nc", f"-{os.getpid()}.nc")))
+
+
 def part_b(method: str, max_wall: float | None, steps_every: int, outdir: str | None) -> bool:
     from drillwhirl.case import load_case
+    from drillwhirl.cluster import close_client, open_client
     from drillwhirl.model.stability import auto_time_step
     from drillwhirl.netcdf import open_dataset
     from drillwhirl.sweep.parallel import run_jobs
@@ -179,21 +195,35 @@ def part_b(method: str, max_wall: float | None, steps_every: int, outdir: str | 
                ("rk4_half", f"rk4 at half the automatic step ({dt_auto * 5e2:.2f} ms)",
                 {"method": "rk4", "dt_s": dt_auto / 2}))
     # compile (or load) the kernels once, so that no worker compiles while being timed
-    for tag, _, run in configs:
-        warm = _jobs(tmp, "warm-" + tag, run)[0]
-        run_sweep_job(replace(warm, spec={"start_hz": 0.1, "stop_hz": 0.1, "step_hz": 0.0016, "dwell_s": 20.0,
-                                          "direction": "up"}))
+    warm = [replace(_jobs(tmp, "warm-" + tag, run)[0], spec={"start_hz": 0.1, "stop_hz": 0.1, "step_hz": 0.0016,
+                                                           "dwell_s": 20.0, "direction": "up"})
+            for tag, _, run in configs]
+    for job in warm:
+        run_sweep_job(job)
+    # one cluster of two worker processes for every run, started and warmed up (imports, the
+    # kernels loaded from the cache) before any clock starts: the programme's time is that of
+    # its two jobs on a running cluster, as the issue's baseline (46 s, the longer job) is
+    t0 = time.perf_counter()
+    client, cluster = open_client(2, None, 2)
+    client.run(_warm_worker, warm)
+    start = time.perf_counter() - t0
+    print(f"(b) cluster of 2 worker processes started and warmed up in {start:.1f} s (not in the times below)",
+          flush=True)
     res = {}
-    for tag, label, run in configs:
-        jobs = _jobs(tmp, tag, run, steps_every)
-        t0 = time.perf_counter()
-        out = run_jobs(_timed_job, jobs, workers=2)
-        wall = time.perf_counter() - t0
-        res[tag] = {"label": label, "wall": wall, "jobs": out, "ds": [open_dataset(j.out) for j in jobs]}
-        sim = sum(float(d.dwell_s.values.sum()) for d in res[tag]["ds"])
-        print(f"(b) §2 programme, {label}: {sim:,.0f} s simulated, wall {wall:.1f} s on 2 worker processes; per job "
-              + ", ".join(f"{o['label']} {o['wall_s']:.1f} s wall / {o['cpu_s']:.1f} s CPU, {o['integrator_steps']:,} "
-                          f"steps" for o in out) + f" (load {_load()})", flush=True)
+    try:
+        for tag, label, run in configs:
+            jobs = _jobs(tmp, tag, run, steps_every)
+            t0 = time.perf_counter()
+            out = run_jobs(_timed_job, jobs, scheduler=cluster.scheduler_address)
+            wall = time.perf_counter() - t0
+            res[tag] = {"label": label, "wall": wall, "jobs": out, "ds": [open_dataset(j.out) for j in jobs]}
+            sim = sum(float(d.dwell_s.values.sum()) for d in res[tag]["ds"])
+            print(f"(b) §2 programme, {label}: {sim:,.0f} s simulated, wall {wall:.1f} s on 2 worker processes; "
+                  "per job " + ", ".join(f"{o['label']} {o['wall_s']:.1f} s wall / {o['cpu_s']:.1f} s CPU, "
+                                         f"{o['integrator_steps']:,} steps" for o in out) + f" (load {_load()})",
+                  flush=True)
+    finally:
+        close_client(client, cluster)
     base, new = res["rk4"], res[method]
     cpu = lambda r: max(o["cpu_s"] for o in r["jobs"])  # noqa: E731 - the longer job decides the wall time
     print(f"    {method} against the baseline: wall {base['wall'] / new['wall']:.2f}x faster "
@@ -210,6 +240,9 @@ def part_b(method: str, max_wall: float | None, steps_every: int, outdir: str | 
         rows, ok = compare(res["rk4_half"]["ds"][k], base["ds"][k])
         print(format_table(f"    (context) {lab}: rk4 at the automatic step against rk4 at half of it "
                            f"-> {'holds' if ok else 'fails'}", rows))
+    print(f"    issue 14: the programme in <= {TARGET_WALL_S:g} s wall (target <= {GOAL_WALL_S:g} s): "
+          f"{new['wall']:.1f} s, {'met' if new['wall'] <= TARGET_WALL_S else 'NOT met'}"
+          f"{' (and the target)' if new['wall'] <= GOAL_WALL_S else ''}")
     if max_wall is not None and new["wall"] > max_wall:
         print(f"    MUST FAIL: {method} took {new['wall']:.1f} s wall > {max_wall:g} s")
         good = False

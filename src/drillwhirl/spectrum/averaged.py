@@ -2,7 +2,8 @@
 
 For a speed step the samples after the settling fraction are cut into ``n_segments``
 overlapping segments, each detrended (mean removed), Hann-windowed and zero-padded; the
-periodograms are averaged (Welch's method, ``scipy.signal.welch``).
+periodograms are averaged (Welch's method, ``scipy.signal.welch``, one two-sided call
+for x and z together).
 
 * One-sided amplitude spectrum of x, as in the paper:  A_x(f) = sqrt(2 P_xx(f))  [m]
   (a sinusoid of amplitude a gives a peak of height a).
@@ -91,13 +92,20 @@ def averaged_spectra(x: np.ndarray, y: np.ndarray, fs: float, opts: SpectrumOpti
     nper = min(nper, n)
     nover = int(nper * opts.overlap)
     nfft = nper * opts.pad
-    f1, px = signal.welch(x, fs=fs, window="hann", nperseg=nper, noverlap=nover, nfft=nfft,
-                          detrend="constant", scaling="spectrum", axis=0, return_onesided=True)
-    z = x + 1j * y
-    f2, pz = signal.welch(z, fs=fs, window="hann", nperseg=nper, noverlap=nover, nfft=nfft,
+    # one two-sided Welch estimate of the columns [x, z]: for the real x, P_xx(−f) = P_xx(f),
+    # and the one-sided spectrum is the two-sided one at f ≥ 0 with every bin but f = 0 (and
+    # f = fs/2 for an even nfft) doubled -- what welch(return_onesided=True) computes.  One
+    # call instead of two: its fixed cost (~3 ms) was a third of a two-disc speed step's
+    nd = x.shape[1]
+    both = np.concatenate([x.astype(np.complex128), x + 1j * y], axis=1)
+    f2, pb = signal.welch(both, fs=fs, window="hann", nperseg=nper, noverlap=nover, nfft=nfft,
                           detrend="constant", scaling="spectrum", axis=0, return_onesided=False)
+    n1 = nfft // 2 + 1
+    f1 = np.abs(f2[:n1])            # (the bin fs/2 of an even nfft is listed as −fs/2)
+    px = pb[:n1, :nd].copy()
+    px[1:n1 - 1 if nfft % 2 == 0 else n1] *= 2.0
     f2 = np.fft.fftshift(f2)
-    pz = np.fft.fftshift(pz, axes=0)
+    pz = np.fft.fftshift(pb[:, nd:], axes=0)
     ax = np.sqrt(2.0 * px)
     ax[0] = np.sqrt(px[0])
     az = np.sqrt(pz)
