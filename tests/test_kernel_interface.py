@@ -207,3 +207,27 @@ def test_a_new_process_loads_the_rhs_from_the_disk_cache(paper_chain):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ),
                          timeout=300, check=True).stdout.split()
     assert out == ["1", "0"], out
+
+
+def test_kernels_compiled_by_the_driver_are_loaded_by_a_new_process():
+    """``compile_kernels`` (run by ``reproduce`` and by a map before local workers start)
+    leaves the integrator in the disk cache: a new process, as a worker is, loads it
+    (cache hit, no miss) for another case's chain (the string's reduced stabilisers)."""
+    from drillwhirl.study.jobs import compile_kernels
+
+    assert compile_kernels() > 0.0
+    code = ("import math, sys\n"
+            "from drillwhirl.case import load_case\n"
+            "from drillwhirl.integrate.solver import SolverOptions, solve\n"
+            "from drillwhirl.model import dynamics as dyn\n"
+            "from drillwhirl.model.initial import initial_state\n"
+            "from drillwhirl.study import case_chain\n"
+            "ch, _ = case_chain(load_case('paper-drillstring'))\n"
+            "p = dyn.make_problem(ch)\n"
+            "dyn.set_drive(p.args, 0.0, 0.0, 2 * math.pi * 0.05, 0.0)\n"
+            "solve(p, 0.0, initial_state(ch, 0.05), 0.5, 20, SolverOptions('rk4', dt=1e-3))\n"
+            "s = sys.modules['drillwhirl_kernels_drillwhirl_model_dynamics'].run_rk4.stats\n"
+            "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ),
+                         timeout=300, check=True).stdout.split()
+    assert out == ["1", "0"], out

@@ -133,9 +133,10 @@ def _evaluate(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1
     if how == INTERPOLANT:
         _hermite(u0, f0, u1, f1, h, c, ui)
         switch(t + c * h, ui, args, gi)
-        return True
-    ok = _step(how, rhs, wprep, wsolve, args, work, tab, t, u0, f0, c, B, ui, err, fi)
-    switch(t + c, ui, args, gi)
+        ok = True
+    else:
+        ok = _step(how, rhs, wprep, wsolve, args, work, tab, t, u0, f0, c, B, ui, err, fi)
+        switch(t + c, ui, args, gi)
     return ok
 
 

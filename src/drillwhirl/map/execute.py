@@ -25,7 +25,9 @@ def _warm(task: CellTask) -> float:
 
 def warm_up(client, task: CellTask) -> dict:
     """Compile the kernels on every worker at once before the cells are submitted (Numba
-    compiles once per process; ``cache=True`` turns most of it into a load).  Returns
+    compiles once per process; ``cache=True`` turns most of it into a load: with a local
+    cluster :func:`compute_cells` first compiles them in the driver, so that the workers
+    load them instead of each compiling them, GIL held, past Dask's heartbeats).  Returns
     {worker: seconds}; failures are ignored (a worker that fails here fails its cells)."""
     try:
         return client.run(_warm, task)
@@ -72,6 +74,8 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
 
             own = client is None
             cluster = None
+            if scheduler is None:
+                _warm(unique[0])    # compiled here once: the local workers load it from the cache
             if own:
                 client, cluster = open_client(workers, scheduler, len(unique))
             try:

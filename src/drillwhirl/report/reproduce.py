@@ -35,6 +35,7 @@ from ..netcdf import open_dataset, write_dataset
 from ..plots import plot_dataset
 from ..plots.map import plot_map_pair
 from ..study import SweepJob, run_sweep_job
+from ..study.jobs import compile_kernels
 from .claims_incline import with_static_bound
 from .paper import MODE1_PROGRAMME, MODE2_PROGRAMME
 from .write import write_report
@@ -120,6 +121,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
     # --- sweeps and maps on one cluster ---------------------------------------------
     jobs = _two_disc_jobs(data, quick) + _string_jobs(data, quick)
     nw = workers or 2
+    compile_kernels()          # here once, before the workers (they load the kernels from the cache)
     log(f"running {len(jobs)} sweeps and the operating maps on {nw} worker processes ...")
     client, cluster = open_client(workers=nw)
     try:

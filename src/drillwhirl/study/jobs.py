@@ -10,7 +10,7 @@ from ..errors import DrillwhirlWarning
 from ..netcdf import write_dataset
 from .sweep import run_case_sweep, sweep_spec
 
-__all__ = ["SweepJob", "run_sweep_job"]
+__all__ = ["SweepJob", "compile_kernels", "run_sweep_job"]
 
 
 @dataclass(frozen=True)
@@ -48,3 +48,19 @@ def run_sweep_job(job: SweepJob) -> dict:
     return {"label": job.label or job.out, "out": job.out, "wall_s": time.perf_counter() - t0,
             "steps": int(ds.sizes["step"]), "integrator_steps": int(ds.attrs.get("solver_accepted_steps", 0)),
             "warnings": sorted({str(w.message) for w in caught if issubclass(w.category, DrillwhirlWarning)})}
+
+
+def compile_kernels(case: str = "paper-two-disc") -> float:
+    """Compile (or load from the Numba cache) the integration kernels in this process, by
+    a 20 s hold of ``case``; returns the seconds it took.
+
+    Call it before starting local worker processes: they then load the kernels from the
+    cache instead of each compiling them, which on a cold cache took twice the CPU time
+    and made a compiling worker (it holds the GIL) miss Dask's heartbeats, with a
+    traceback on the console.  One compilation serves every case: the fixed-grid methods
+    share one kernel, and every disc chain has the same argument types."""
+    t0 = time.perf_counter()
+    c = load_case(case)
+    spec = sweep_spec(c, start_hz=0.1, stop_hz=0.1, step_hz=0.01, dwell_s=20.0, direction="up")
+    run_case_sweep(c, spec=spec)
+    return time.perf_counter() - t0
