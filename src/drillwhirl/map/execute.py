@@ -37,9 +37,11 @@ def warm_up(client, task: CellTask) -> dict:
 
 def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = False, workers: int | None = None,
                   scheduler: str | None = None, client=None, progress: bool = False,
-                  on_cell: Callable[[CellTask, dict], None] | None = None) -> dict:
+                  on_cell: Callable[[CellTask, dict], None] | None = None, priority: int = 0) -> dict:
     """Compute the cells of ``tasks`` that ``store`` does not hold yet, storing each as it
-    finishes.  Returns {'computed': k, 'reused': m, 'wall_s': t, 'workers': w}."""
+    finishes.  Returns {'computed': k, 'reused': m, 'wall_s': t, 'workers': w}.
+    ``priority``: the Dask priority of the cells (higher first) against other work on the
+    same ``client``."""
     todo = [t for t in tasks if store.load(t.key) is None]
     seen: set[str] = set()
     unique = []
@@ -85,7 +87,7 @@ def compute_cells(tasks: list[CellTask], store: CellStore, *, serial: bool = Fal
                 info["scheduler"] = str(client.scheduler.address) if scheduler else "local"
                 token = uuid.uuid4().hex[:8]
                 futs = client.map(run_cell, unique, key=[f"drillwhirl-cell-{t.key[:20]}-{token}" for t in unique],
-                                  pure=False)
+                                  pure=False, priority=priority)
                 by_key = {f.key: t for f, t in zip(futs, unique)}
                 try:
                     for fut in as_completed(futs):

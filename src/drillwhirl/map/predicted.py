@@ -22,7 +22,7 @@ from ..model.chain import DiscChain
 from ..theory import ScreenCriteria, agreement, predict_map
 from .spec import MapSpec, map_chains
 
-__all__ = ["add_prediction", "predicted_map"]
+__all__ = ["add_prediction", "predict_cells", "predicted_map"]
 
 
 def _criteria(spec: MapSpec) -> ScreenCriteria:
@@ -65,11 +65,19 @@ def predicted_map(spec: MapSpec) -> xr.Dataset:
     return ds
 
 
-def add_prediction(ds: xr.Dataset, spec: MapSpec, chains: list[DiscChain]) -> xr.Dataset:
+def predict_cells(spec: MapSpec, chains: list[DiscChain]) -> xr.Dataset:
+    """The theory's prediction of every cell of ``spec`` (what :func:`add_prediction`
+    merges); it does not depend on the simulated cells, so it can be computed beside them."""
+    return _predict(spec, chains)
+
+
+def add_prediction(ds: xr.Dataset, spec: MapSpec, chains: list[DiscChain], pred: xr.Dataset | None = None) -> xr.Dataset:
     """``ds`` (a simulated map) with ``predicted_regime``, ``predicted_worst_regime``,
     ``predicted_drop_hz``, ``prediction_agrees`` (1 where the most harmful regimes agree)
-    and the agreement summary in ``attrs["prediction_agreement_json"]``."""
-    pred = _predict(spec, chains)
+    and the agreement summary in ``attrs["prediction_agreement_json"]``.  ``pred``: the
+    :func:`predict_cells` of ``spec`` if already computed."""
+    if pred is None:
+        pred = _predict(spec, chains)
     pname = spec.param.name
     sim = ds["worst_regime"].transpose("speed", pname).values
     q = pred["predicted_worst_regime"].transpose("speed", pname).values

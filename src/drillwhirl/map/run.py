@@ -35,7 +35,7 @@ import xarray as xr
 from .cells import CellStore, CellTask
 from .dataset import map_dataset
 from .execute import compute_cells
-from .predicted import add_prediction
+from .predicted import add_prediction, predict_cells
 from .spec import MapSpec, build_tasks
 
 __all__ = ["cells_path", "run_map"]
@@ -50,7 +50,7 @@ def cells_path(out: str | os.PathLike) -> Path:
 def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bool = False,
             workers: int | None = None, scheduler: str | None = None, client=None, progress: bool = False,
             on_cell: Callable[[CellTask, dict], None] | None = None,
-            log: Callable[[str], None] | None = None) -> xr.Dataset:
+            log: Callable[[str], None] | None = None, priority: int = 0) -> xr.Dataset:
     """Compute (or resume) the map of ``spec`` and return its Dataset.
 
     Parameters
@@ -68,6 +68,8 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
         ``on_cell(task, result)`` after each cell is stored (on the driver).
     log : callable, optional
         Receives one line with the cost of a large map before its cells are built.
+    priority : int
+        Dask priority of the cells against other work on the same ``client`` (higher first).
 
     Raises
     ------
@@ -83,9 +85,14 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
         tmp = tempfile.TemporaryDirectory(prefix="drillwhirl-map-")
         cells = tmp.name
     store = CellStore(cells)
+    pred = None
+    if spec.predicts and client is not None and not serial:
+        # the theory's prediction on a worker beside the cells (it does not need them):
+        # 4.5 s for the report's string map, otherwise the driver's after the last cell
+        pred = client.submit(predict_cells, spec, chains, pure=False, priority=priority + 1)
     try:
         info = compute_cells(tasks, store, serial=serial, workers=workers, scheduler=scheduler, client=client,
-                             progress=progress, on_cell=on_cell)
+                             progress=progress, on_cell=on_cell, priority=priority)
         results = {}
         for t in tasks:
             if t.key not in results:
@@ -94,7 +101,7 @@ def run_map(spec: MapSpec, cells: str | os.PathLike | None = None, *, serial: bo
                     results[t.key] = r
         info["cell_wall_s"] = float(sum(r["wall_s"] for r in results.values()))
         ds = map_dataset(spec, tasks, chains, results, case_attrs, info, variables)
-        return add_prediction(ds, spec, chains) if spec.predicts else ds
+        return add_prediction(ds, spec, chains, pred.result() if pred is not None else None) if spec.predicts else ds
     finally:
         if tmp is not None:
             tmp.cleanup()

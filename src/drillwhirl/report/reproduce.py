@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -31,16 +32,20 @@ from ..case import load_case, load_string
 from ..cluster import close_client, open_client
 from ..map import MapSpec, run_map
 from ..model.modes import lateral_modes, torsional_modes
-from ..netcdf import open_dataset, write_dataset
-from ..plots import plot_dataset
-from ..plots.map import plot_map_pair
+from ..netcdf import write_dataset
 from ..study import SweepJob, run_sweep_job
 from ..study.jobs import compile_kernels
 from .claims_incline import with_static_bound
+from .figures import plot_file, plot_pair, plot_sweep
 from .paper import MODE1_PROGRAMME, MODE2_PROGRAMME
 from .write import write_report
 
 QUICK_FACTOR = 8
+#: Dask priorities on the report's cluster (higher first): figures as soon as their files
+#: exist, the sweeps (longest first, :func:`_longest_first`), then the maps' cells (the
+#: string map's first, priority = maps after it + 1).
+FIGURE_PRIORITY = 100
+SWEEP_PRIORITY = 10
 #: The coarse inclination map of the report (the full study: benchmarks/inclination_study.py).
 INCLINE_SPEEDS = (0.1, 0.2, 0.3)
 INCLINE_DEGREES = (0.0, 0.5, 1.0, 1.5, 2.0)
@@ -101,6 +106,25 @@ def _map_specs(quick: bool) -> dict:
     }
 
 
+def _one_map(spec: MapSpec, client, progress: bool, priority: int):
+    """A map of the report on ``client`` and its wall time (the inclination map with its
+    static bound)."""
+    t1 = time.perf_counter()
+    mds = run_map(spec, client=client, progress=progress, priority=priority)
+    if spec.parameter == "inclination":
+        mds = with_static_bound(mds, spec.case)
+    return mds, time.perf_counter() - t1
+
+
+def _longest_first(jobs: list[SweepJob]) -> list[int]:
+    """The order in which the sweeps are submitted: the string's first, highest mode first,
+    then the two-disc ones, mode 2 before mode 1.  That is longest first (measured: string
+    mode 3 ~33 s, two-disc mode 2 ~16 s and mode 1 ~13 s, string mode 2 ~6 s, the rest
+    < 2 s): a long sweep started last ends last with the other worker idle (it did: 9 s of
+    one idle core at the end of the string map)."""
+    return sorted(range(len(jobs)), key=lambda k: ("paper-drillstring" != jobs[k].case, -(jobs[k].excite_mode or 0), k))
+
+
 def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int | None = None,
               progress: bool = True, log=print) -> dict:
     """Run every product into ``outdir``; returns {'report': path, 'claims': [...], 'wall_s': ...}."""
@@ -118,26 +142,55 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
              "torsional_hz": tor.frequency_hz.tolist(), "torsional_shapes": tor.shapes.T.tolist()}
     (data / "table2_modes.json").write_text(json.dumps(modes, indent=2))
 
-    # --- sweeps and maps on one cluster ---------------------------------------------
+    # --- sweeps, maps and figures on one cluster ----------------------------------------
     jobs = _two_disc_jobs(data, quick) + _string_jobs(data, quick)
     nw = workers or 2
     compile_kernels()          # here once, before the workers (they load the kernels from the cache)
     log(f"running {len(jobs)} sweeps and the operating maps on {nw} worker processes ...")
     client, cluster = open_client(workers=nw)
     try:
-        futures = [client.submit(run_sweep_job, j, pure=False, key=f"sweep-{k}") for k, j in enumerate(jobs)]
-        maps, map_wall = {}, {}
-        for name, spec in _map_specs(quick).items():
-            t1 = time.perf_counter()
-            mds = run_map(spec, client=client, progress=progress)
-            if spec.parameter == "inclination":
-                mds = with_static_bound(mds, spec.case)
-            write_dataset(mds, data / f"{name}.nc")
-            maps[name] = mds
-            map_wall[name] = time.perf_counter() - t1
-            log(f"  map {name}: {mds.sizes['speed']} x {mds.sizes[mds.attrs['parameter']]} cells in "
-                f"{map_wall[name]:.1f} s")
-        summaries = client.gather(futures)
+        sweeps, sweep_figs = {}, {}
+        for k in _longest_first(jobs):
+            sweeps[k] = client.submit(run_sweep_job, jobs[k], pure=False, key=f"sweep-{k}", priority=SWEEP_PRIORITY)
+            # its figures on a worker as soon as it is done, before any waiting map cell
+            sweep_figs[k] = client.submit(plot_sweep, sweeps[k], str(figs / Path(jobs[k].out).stem), pure=False,
+                                          key=f"figures-sweep-{k}", priority=FIGURE_PRIORITY)
+        maps, map_wall, map_figs = {}, {}, {}
+        # every map at once, one driver thread each, the string map's cells first (Dask
+        # priority): the workers compute the other maps' cells while the driver assembles the
+        # string map and its predictions (8.5 s, measured; one map after the other, the
+        # workers waited for it)
+        specs = _map_specs(quick)
+        with ThreadPoolExecutor(max_workers=len(specs)) as pool:
+            running = {name: pool.submit(_one_map, spec, client, progress and k == 0, len(specs) - k)
+                       for k, (name, spec) in enumerate(specs.items())}
+            for name, fut in running.items():
+                mds, map_wall[name] = fut.result()
+                write_dataset(mds, data / f"{name}.nc")
+                maps[name] = mds
+                log(f"  map {name}: {mds.sizes['speed']} x {mds.sizes[mds.attrs['parameter']]} cells in "
+                    f"{map_wall[name]:.1f} s")
+                if name in ("map_string", "map_two_disc_inclination"):
+                    map_figs[name] = client.submit(plot_file, str(data / f"{name}.nc"), str(figs / name),
+                                                   pure=False, key=f"figures-{name}", priority=FIGURE_PRIORITY)
+                elif name == "map_two_disc_backward":
+                    map_figs["map_two_disc"] = client.submit(plot_pair, str(data / "map_two_disc_rest.nc"),
+                                                             str(data / f"{name}.nc"), str(figs / "map_two_disc"),
+                                                             pure=False, key="figures-map_two_disc",
+                                                             priority=FIGURE_PRIORITY)
+
+        # --- beam (Fig. 8-10) ------------------------------------------------------------
+        string = load_string("paper-drillstring")
+        hmin = min_hook_load(string)
+        hooks = np.unique(np.r_[np.linspace(hmin, 3.6e6, 12 if quick else 41), hmin, 3.5e6])
+        write_dataset(beam_dataset(string, hooks, 5, case="paper-drillstring"), data / "beam.nc")
+        beam_figs = client.submit(plot_file, str(data / "beam.nc"), str(figs / "beam"), pure=False, key="figures-beam",
+                                  priority=FIGURE_PRIORITY)
+
+        summaries = client.gather([sweeps[k] for k in range(len(jobs))])
+        drawn = {k: client.gather(f) for k, f in sweep_figs.items()}
+        drawn_maps = {k: client.gather(f) for k, f in map_figs.items()}
+        drawn_beam = beam_figs.result()
     finally:
         close_client(client, cluster)
     run_warnings = []
@@ -150,14 +203,7 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
                    "wall_s": map_wall[k],
                    "integrator_steps": 0} for k, v in maps.items()]
 
-    # --- beam (Fig. 8-10) ----------------------------------------------------------------
-    string = load_string("paper-drillstring")
-    hmin = min_hook_load(string)
-    hooks = np.unique(np.r_[np.linspace(hmin, 3.6e6, 12 if quick else 41), hmin, 3.5e6])
-    bds = beam_dataset(string, hooks, 5, case="paper-drillstring")
-    write_dataset(bds, data / "beam.nc")
-
-    # --- figures ---------------------------------------------------------------------
+    # --- the figure list, in the report's order ---------------------------------------------
     figure_list: list[tuple[str, Path]] = []
     captions = {
         "two_disc_mode1": "Two-disc, mode 1 (Fig. 3–4)", "two_disc_mode2": "Two-disc, mode 2 (Fig. 5–6)",
@@ -165,22 +211,17 @@ def reproduce(outdir: str | Path = "results", quick: bool = False, workers: int 
         "string_mode1": "Five stabilisers, mode 1 (Fig. 11)", "string_mode2": "Five stabilisers, mode 2",
         "string_mode3": "Five stabilisers, mode 3",
     }
-    for j in jobs:
+    for k, j in enumerate(jobs):
         name = Path(j.out).stem
-        ds = open_dataset(j.out)
-        for p in plot_dataset(ds, figs / name):
+        for p in map(Path, drawn[k]):
             figure_list.append((f"{captions.get(name, name)}: {p.stem.replace('_', ' ')}", p))
-    bds_r = open_dataset(data / "beam.nc")
-    for p in plot_dataset(bds_r, figs / "beam"):
+    for p in map(Path, drawn_beam):
         figure_list.append((f"Drill string (Fig. 8–10): {p.stem.replace('_', ' ')}", p))
-    maps_r = {k: open_dataset(data / f"{k}.nc") for k in maps}
-    for p in plot_dataset(maps_r["map_string"], figs / "map_string"):
+    for p in map(Path, drawn_maps["map_string"]):
         figure_list.append((f"Driller's operating map (speed × hook load): {p.stem.replace('_', ' ')}", p))
-    p = plot_map_pair(maps_r["map_two_disc_rest"], maps_r["map_two_disc_backward"], figs / "map_two_disc")
-    figure_list.append(("Two-disc map, speed × unbalance, from rest and from backward whirl (hysteresis)", p))
-
-    inc = maps_r["map_two_disc_inclination"]
-    for p in plot_dataset(inc, figs / "map_two_disc_inclination"):
+    figure_list.append(("Two-disc map, speed × unbalance, from rest and from backward whirl (hysteresis)",
+                        Path(drawn_maps["map_two_disc"])))
+    for p in map(Path, drawn_maps["map_two_disc_inclination"]):
         figure_list.append((f"Extension: two-disc map, speed × inclination, from backward whirl: "
                             f"{p.stem.replace('_', ' ')}", p))
 
