@@ -17,9 +17,12 @@ from .._jit import njit
 
 from .steps import _step
 
-# what the root iteration evaluates: the interpolant, or (any other value) a method code
-# of :func:`.steps._step` whose step is redone
-INTERPOLANT = -1
+# what the root iteration evaluates: ``on`` is INTERPOLANT (the step's interpolant) or
+# STEP (the step of ``method``, a method code of :func:`.steps._step`, is redone).  STEP
+# is None: Numba decides ``on is None`` at compile time, so location on the interpolant
+# does not compile any method's step, and landing not the interpolant
+INTERPOLANT = True
+STEP = None
 
 # splitting a step at a crossing
 THETA_EPS = 1e-9          # crossings closer than this (fraction of the step) to an end are not split
@@ -122,27 +125,27 @@ def _illinois_next(a, fa, b, fb, c, fc, side):
 
 
 @njit
-def _evaluate(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi, err, gi):
+def _evaluate(on, method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi, err, gi):
     """The switching functions at the trial point ``c`` of the root iteration, into ``gi``.
 
-    ``how == INTERPOLANT``: ``c`` is a fraction of the step [t, t+h] from (u0, f0) to
-    (u1, f1); the state there (the Hermite interpolant) goes to ``ui``.  Else ``how`` is a
-    method code and ``c`` a step length: the step of that method from (t, u0) goes to
-    ``ui`` (with ``err`` and ``fi`` = f(t+c, ui) for the adaptive methods; ``B`` is its
-    stage scratch).  Returns the step's success flag (False: singular W-operator)."""
-    if how == INTERPOLANT:
+    ``on`` is INTERPOLANT: ``c`` is a fraction of the step [t, t+h] from (u0, f0) to
+    (u1, f1); the state there (the Hermite interpolant) goes to ``ui``.  ``on`` is STEP:
+    ``c`` is a step length and the step of ``method`` from (t, u0) goes to ``ui`` (with
+    ``err`` and ``fi`` = f(t+c, ui) for the adaptive methods; ``B`` is its stage scratch).
+    Returns the step's success flag (False: singular W-operator)."""
+    if on is STEP:
+        ok = _step(method, rhs, wprep, wsolve, args, work, tab, t, u0, f0, c, B, ui, err, fi)
+        switch(t + c, ui, args, gi)
+    else:
         _hermite(u0, f0, u1, f1, h, c, ui)
         switch(t + c * h, ui, args, gi)
         ok = True
-    else:
-        ok = _step(how, rhs, wprep, wsolve, args, work, tab, t, u0, f0, c, B, ui, err, fi)
-        switch(t + c, ui, args, gi)
     return ok
 
 
 @njit
-def _illinois(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k, fa, fb, x, B, ui, fi, err,
-              gi):
+def _illinois(on, method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k, fa, fb, x, B, ui, fi,
+              err, gi):
     """Root of switching function ``k`` by Illinois (modified regula falsi) iteration.
 
     The bracket is [0, 1] (fraction of the step) on the interpolant, [0, h] (length of the
@@ -159,29 +162,29 @@ def _illinois(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1
     so a caller that advances by ``c`` advances by the step that produced ``ui``.
     """
     a = 0.0
-    if how == INTERPOLANT:
-        b, n_iter = 1.0, LOCATE_ITERATIONS
-    else:
+    if on is STEP:
         b, n_iter = h, LANDING_ITERATIONS
+    else:
+        b, n_iter = 1.0, LOCATE_ITERATIONS
     side = 0
     c = x
     for it in range(n_iter):
         c = x
-        if not _evaluate(how, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi, err,
-                         gi):
+        if not _evaluate(on, method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, c, B, ui, fi,
+                         err, gi):
             return c, -(it + 1)
         fc = gi[k]
-        if how == INTERPOLANT:
-            hit = not (fc * fb > 0.0 or fc * fa > 0.0)
-        else:
+        if on is STEP:
             hit = fc == 0.0
+        else:
+            hit = not (fc * fb > 0.0 or fc * fa > 0.0)
         if hit:
             return c, it + 1
         a, fa, b, fb, side = _illinois_next(a, fa, b, fb, c, fc, side)
-        if how == INTERPOLANT:
-            narrow = b - a < LOCATE_TOL
-        else:
+        if on is STEP:
             narrow = b - a <= LANDING_RTOL * h
+        else:
+            narrow = b - a < LOCATE_TOL
         if narrow:
             return c, it + 1
         x = _secant(a, fa, b, fb)
@@ -202,7 +205,7 @@ def _locate(rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, g
     kbest = -1
     for k in range(g0.size):
         if g0[k] * g1[k] < 0.0:
-            c, _ = _illinois(INTERPOLANT, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k,
+            c, _ = _illinois(INTERPOLANT, None, rhs, wprep, wsolve, switch, args, work, tab, t, h, u0, f0, u1, f1, k,
                                 g0[k], g1[k], _secant(0.0, g0[k], 1.0, g1[k]), B, ui, ui, err, gi)
             if c < best:
                 best = c
@@ -224,7 +227,7 @@ def _land(method, rhs, wprep, wsolve, switch, args, work, tab, t, h, th, k, u, f
     post-crossing side of function k.  ``n < 0`` (−redone steps) when a redone step failed
     (singular W-operator): nothing is recorded and the caller must reject the step.
     """
-    hs, n = _illinois(method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u, f0, un, f1, k, g0[k], g1[k],
+    hs, n = _illinois(STEP, method, rhs, wprep, wsolve, switch, args, work, tab, t, h, u, f0, un, f1, k, g0[k], g1[k],
                       th * h, B, un, f1, err, g1)
     if n > 0:
         _force_sign(g0, g1, k, g0[k])

@@ -14,7 +14,9 @@ from .tableaus import DP5
 # method codes of :func:`_step` (and of the drivers' ``method`` argument)
 DOPRI5 = 0          # Dormand-Prince 5(4), FSAL
 ROSENBROCK = 1      # the Rosenbrock(-W) tableau passed as ``tab``
-RK4 = 2             # the classical fixed-step RK4 (no error estimate)
+RK4 = None          # the classical fixed-step RK4 (no error estimate).  None, not a number: Numba prunes
+                    # ``method is None`` branches at compile time (it never prunes on an integer's value),
+                    # so the fixed-grid driver's landing compiles the RK4 step only
 
 DP5_STAGES = DP5.a.shape[0]                 # 7 stages (6 new right-hand sides per step: FSAL)
 DP5_EMBEDDED_ORDER = DP5.embedded_order     # 4: sets the step-size exponent of DOPRI5
@@ -138,18 +140,21 @@ def _step(method, rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B, out, err,
     drivers evaluate f1 themselves when they need it).  ``B`` is stage scratch: 4 rows
     for RK4, 7 for DOPRI5, stages + 4 for a Rosenbrock tableau.  Returns False if the step
     could not be taken (singular W-operator)."""
+    # ``method is None`` (RK4) is decided at compile time, and one exit: the fixed-grid
+    # driver compiles only the RK4 step, the adaptive one only DOPRI5's and the Rosenbrock
+    # step (measured: ~7 s of a cold start went to the two steps rk4 never takes)
     n = u.size
-    if method == RK4:
+    ok = True
+    if method is None:
         _rk4_step(rhs, args, t, u, f0, h, B[0], B[1], B[2], B[3], out)
-        return True
-    if method == DOPRI5:
+    elif method == DOPRI5:
         _dp5_step(rhs, args, t, u, f0, h, B[0], B[1], B[2], B[3], B[4], B[5], B[6], out, err)
         for i in range(n):
             f1[i] = B[5, i]           # FSAL: the last stage is f(t+h, out)
-        return True
-    ns = tab.m.size
-    if not _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B[:ns], B[ns], B[ns + 1], B[ns + 2],
-                    B[ns + 3], out, err):
-        return False
-    rhs(t + h, out, args, f1)
-    return True
+    else:
+        ns = tab.m.size
+        ok = _rb_step(rhs, wprep, wsolve, args, work, tab, t, u, f0, h, B[:ns], B[ns], B[ns + 1], B[ns + 2],
+                      B[ns + 3], out, err)
+        if ok:
+            rhs(t + h, out, args, f1)
+    return ok
