@@ -201,12 +201,18 @@ def test_a_new_process_loads_the_rhs_from_the_disk_cache(paper_chain):
             "from drillwhirl.case import load_case\n"
             "from drillwhirl.model import dynamics as dyn\n"
             "a = dyn.pack(load_case('paper-two-disc').chain)\n"
-            "dyn.rhs(0.0, np.zeros(14), a, np.empty(14))\n"
-            "s = dyn.rhs.stats\n"
-            "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ),
-                         timeout=300, check=True).stdout.split()
+            "dyn.rhs(0.0, np.zeros(14), a, np.empty(14))\n")
+    out = _cache_use_in_new_process(code, "dyn.rhs")
     assert out == ["1", "0"], out
+
+
+def _cache_use_in_new_process(code: str, dispatcher: str) -> list[str]:
+    """Run ``code`` in a new Python process and return [cache hits, cache misses] of the
+    Numba dispatcher the expression ``dispatcher`` names there, as strings."""
+    code += (f"s = {dispatcher}.stats\n"
+             "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ),
+                          timeout=300, check=True).stdout.split()
 
 
 def test_kernels_compiled_by_the_driver_are_loaded_by_a_new_process():
@@ -225,9 +231,6 @@ def test_kernels_compiled_by_the_driver_are_loaded_by_a_new_process():
             "ch, _ = case_chain(load_case('paper-drillstring'))\n"
             "p = dyn.make_problem(ch)\n"
             "dyn.set_drive(p.args, 0.0, 0.0, 2 * math.pi * 0.05, 0.0)\n"
-            "solve(p, 0.0, initial_state(ch, 0.05), 0.5, 20, SolverOptions('rk4', dt=1e-3))\n"
-            "s = sys.modules['drillwhirl_kernels_drillwhirl_model_dynamics'].run_rk4.stats\n"
-            "print(sum(s.cache_hits.values()), sum(s.cache_misses.values()))\n")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ),
-                         timeout=300, check=True).stdout.split()
+            "solve(p, 0.0, initial_state(ch, 0.05), 0.5, 20, SolverOptions('rk4', dt=1e-3))\n")
+    out = _cache_use_in_new_process(code, "sys.modules['drillwhirl_kernels_drillwhirl_model_dynamics'].run_rk4")
     assert out == ["1", "0"], out

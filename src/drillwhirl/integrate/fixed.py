@@ -59,9 +59,9 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
     n = u.size
     f0 = np.empty(n)
     f1 = np.empty(n)
-    B = np.empty((tab.m.size + 4, n))    # RK4: stages k2, k3, k4 and the stage argument; W: its stages
-    k2, k3, k4, ks = B[0], B[1], B[2], B[3]     # (views made once: a view per step costs reference counts)
     ns = tab.m.size
+    B = np.empty((ns + 4, n))     # RK4: stages k2, k3, k4 and the stage argument; W: its stages
+    k2, k3, k4, ks = B[0], B[1], B[2], B[3]     # (views made once: a view per step costs reference counts)
     Us, wtmp, wfs, wr, wdfdt = B[:ns], B[ns], B[ns + 1], B[ns + 2], B[ns + 3]
     vq = np.empty(n)              # W steps: the state and its rate in the chart
     fq = np.empty(n)
@@ -120,7 +120,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
                 if ok:
                     rhs(tg, un, args, f1)
                     switch(tg, un, args, g1)
-                nrhs += tab.m.size          # the W stages after the first, and f(t + h)
+                nrhs += ns                  # the W stages after the first, and f(t + h)
                 if not ok or _sign_changed(g0, g1):
                     # an onset or a release inside (or a failed step): RK4 at the base step locates it
                     stats[ST_REJECTED] += 1

@@ -211,8 +211,10 @@ def run_adaptive(method, rhs, wprep, wsolve, switch, guard, freeze, monitor, arg
     f0 = np.empty(n)
     f1 = np.empty(n)
     B = np.empty((max(ns, DP5_STAGES) + 4, n))
-    # the stage views, made once (a view per step, or a call of the dispatcher steps._step,
-    # costs reference counts of every argument that Numba cannot prune: ~0.4 us per step)
+    # the stage views, made once, and the two methods' steps called here rather than through
+    # the dispatcher steps._step (whose call costs the reference counts of every argument
+    # Numba cannot prune; measured, two discs, 300 s: dopri5 1.77 -> 0.82 us per step,
+    # rodas5 4.28 -> 3.49, rosw3 3.02 -> 2.21)
     d0, d1, d2, d3, d4, d5, d6 = B[0], B[1], B[2], B[3], B[4], B[5], B[6]
     Us, wtmp, wfs, wr, wdfdt = B[:ns], B[ns], B[ns + 1], B[ns + 2], B[ns + 3]
     un = np.empty(n)
