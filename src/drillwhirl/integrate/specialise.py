@@ -36,6 +36,15 @@ from pathlib import Path
 
 CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
              "chart_wprep", "chart_wsolve", "wprep", "wsolve")
+ENTRY_POINTS = ("run_rk4", "run_adaptive")
+"""The kernels the solver calls from Python.  Every other function of a generated module
+is reached only from these and is compiled without a CPython wrapper
+(``no_cpython_wrapper=True``): the wrapper unboxes the model's ``args`` (~36 arrays) from
+Python objects, and building the wrappers of the event and step kernels took about a
+third of the cold compilation (25.8 s against 18.2 s for the first two-disc hold,
+``numba:compile`` events).  Such a function cannot be called from Python (it would crash
+the interpreter), which is why only a generated module, private to the solver, does this."""
+
 OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_step_limit", "chart": "no_chart",
             "chart_step": "no_chart_step", "chart_rhs": "no_chart_rhs", "chart_wprep": "no_wprep",
             "chart_wsolve": "no_wsolve", "wprep": "no_wprep", "wsolve": "no_wsolve"}
@@ -88,6 +97,8 @@ class _Strip(ast.NodeTransformer):
         node.args.args = [a for a in node.args.args if a.arg not in CALLABLES]
         node.decorator_list = [ast.parse("njit(cache=True)").body[0].value if _is_plain(d) else
                                _with_cache(d) for d in node.decorator_list]
+        if node.name not in ENTRY_POINTS:
+            node.decorator_list = [_without_wrapper(d) for d in node.decorator_list]
         return node
 
     def visit_Call(self, node):
@@ -140,6 +151,12 @@ def _is_plain(d) -> bool:
 def _with_cache(d):
     if isinstance(d, ast.Call) and not any(k.arg == "cache" for k in d.keywords):
         d.keywords.append(ast.keyword(arg="cache", value=ast.Constant(True)))
+    return d
+
+
+def _without_wrapper(d):
+    if isinstance(d, ast.Call) and _is_njit(d):
+        d.keywords.append(ast.keyword(arg="no_cpython_wrapper", value=ast.Constant(True)))
     return d
 
 
