@@ -119,10 +119,20 @@ def test_specialise_rewrites_every_kernel():
     clones = {k: v for k, v in defs.items() if "__" in k}
     assert {k: v for k, v in defs.items() if k not in clones} == expected
     # rk4w's W step: the Rosenbrock step bound to the model's contact-frame callables
-    assert clones == {"_rb_step__chart_rhs_chart_wprep_chart_wsolve": expected["_rb_step"]}
-    clone = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name in clones)
-    called = {c.func.id for c in ast.walk(clone) if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)}
-    assert {"chart_rhs", "chart_wprep", "chart_wsolve"} <= called and not {"rhs", "wprep", "wsolve"} & called
+    # and the RK4 step with the model's inline right-hand side for its stages
+    assert clones == {"_rb_step__chart_rhs_chart_wprep_chart_wsolve": expected["_rb_step"],
+                      "_rk4_step__rhs_stage": expected["_rk4_step"]}
+    def called(name):
+        clone = next(n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == name)
+        return {c.func.id for c in ast.walk(clone) if isinstance(c, ast.Call) and isinstance(c.func, ast.Name)}
+    w = called("_rb_step__chart_rhs_chart_wprep_chart_wsolve")
+    assert {"chart_rhs", "chart_wprep", "chart_wsolve"} <= w and not {"rhs", "wprep", "wsolve"} & w
+    assert "rhs_stage" in called("_rk4_step__rhs_stage") and "rhs" not in called("_rk4_step__rhs_stage")
+    # every generated function but the solver's entry points is compiled without a CPython wrapper
+    for node in tree.body:
+        if isinstance(node, ast.FunctionDef):
+            wrapperless = any("no_cpython_wrapper=True" in ast.unparse(d) for d in node.decorator_list)
+            assert wrapperless == (node.name not in specialise.ENTRY_POINTS), node.name
     for node in tree.body:
         if isinstance(node, ast.FunctionDef):
             assert any("cache=True" in ast.unparse(d) for d in node.decorator_list), node.name

@@ -23,8 +23,8 @@ import pytest
 from drillwhirl.contact import laws
 from drillwhirl.model import dynamics as dyn
 from drillwhirl.model import jacobian, observe
-from drillwhirl.model.layout import (DiscTable, Drive, KernelArgs, StateOffsets, StateParts, disc_count, split_state,
-                                     state_offsets, state_size)
+from drillwhirl.model.layout import (DiscTable, Drive, KernelArgs, StateOffsets, StateParts, StepRule, disc_count,
+                                     split_state, state_offsets, state_size)
 
 N = 2
 OMEGA = 2 * math.pi * 0.25
@@ -65,7 +65,11 @@ def test_compiled_state_offsets_match_split_state():
 
 def test_args_are_named_after_the_model(paper_chain):
     args = dyn.pack(paper_chain)
-    assert isinstance(args, KernelArgs) and isinstance(args.table, DiscTable) and isinstance(args.drive, Drive)
+    assert isinstance(args, KernelArgs)
+    # the parameters are records with one named field per quantity (a kernel reads tab[i].clearance)
+    for rec, fields, n in ((args.table, DiscTable, N), (args.drive, Drive, 1), (args.steps, StepRule, 1)):
+        assert rec.dtype.names == fields._fields and rec.shape == (n,) and rec.dtype.isalignedstruct
+        assert all(rec.dtype[f] == np.float64 for f in fields._fields)
     tab, ch, c = args.table, paper_chain, paper_chain.contact
     for name in ("lateral_mass", "unbalance", "torsional_inertia", "phase", "lateral_damping", "torsional_damping",
                  "radius", "clearance"):
@@ -76,12 +80,12 @@ def test_args_are_named_after_the_model(paper_chain):
     np.testing.assert_array_equal(tab.inv_slip_velocity, 1.0 / tab.slip_velocity)
     np.testing.assert_allclose(1.0 / tab.inv_effective_inertia,
                                ch.polar_inertia + ch.unbalance * ch.eccentricity * ch.mass / ch.lateral_mass)
-    for a in tab + (args.lateral_stiffness, args.torsional_stiffness, args.contact_mode) + args.drive:
-        assert a.dtype == np.float64 and a.flags.c_contiguous and a.flags.writeable
+    for a in (args.table, args.lateral_stiffness, args.torsional_stiffness, args.contact_mode, args.drive):
+        assert a.flags.c_contiguous and a.flags.writeable
     assert not any(n.startswith(("P_", "D_")) for n in vars(dyn))      # no positional columns left
     drive = args.drive
     dyn.set_drive(args, 1.0, 2.0, 3.0, 4.0)
-    assert args.drive is drive and [float(a[0]) for a in drive] == [1.0, 2.0, 3.0, 4.0]
+    assert args.drive is drive and [float(drive[0][f]) for f in Drive._fields] == [1.0, 2.0, 3.0, 4.0]
 
 
 # ----------------------------------------------------------------------------- one law

@@ -67,7 +67,7 @@ def test_the_drivers_per_step_kernels_hold_no_reference_counts(kernel_types):
     fixed-grid driver calls it), from the specialised module of the model."""
     mod = sys.modules[SPECIALISED]
     a, v, w, tab, Us = (kernel_types[k] for k in ("args", "v", "work", "tab", "Us"))
-    cases = {"_rk4_step": (mod._rk4_step, (a, F64, v, v, F64, v, v, v, v, v)),
+    cases = {"_rk4_step__rhs_stage": (mod._rk4_step__rhs_stage, (a, F64, v, v, F64, v, v, v, v, v)),
              "_rb_step__chart_rhs_chart_wprep_chart_wsolve":
                  (mod._rb_step__chart_rhs_chart_wprep_chart_wsolve, (a, w, tab, F64, v, v, F64, Us, v, v, v, v, v, v)),
              "_crossed": (mod._crossed, (kernel_types["g"], kernel_types["g"]))}

@@ -29,7 +29,7 @@ def _sign_changed(g0, g1):
 
 
 @njit
-def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, chart, chart_step, chart_rhs, chart_wprep,
+def run_rk4(rhs, rhs_stage, wprep, wsolve, switch, guard, freeze, monitor, step_limit, chart, chart_step, chart_rhs, chart_wprep,
             chart_wsolve, args, work, tab, n_switch, t0, u, h, stride, n_out, m_min, w_steps, out_t, out_u, stats):
     """Classical RK4 (order 4) on a grid of base steps ``h``, with located switching events.
 
@@ -139,7 +139,7 @@ def run_rk4(rhs, wprep, wsolve, switch, guard, freeze, monitor, step_limit, char
             nsplit = 0
             while True:
                 hh = tg - t
-                _rk4_step(rhs, args, t, u, f0, hh, k2, k3, k4, ks, un)
+                _rk4_step(rhs_stage, args, t, u, f0, hh, k2, k3, k4, ks, un)
                 rhs(t + hh, un, args, f1)
                 switch(t + hh, un, args, g1)
                 nrhs += RK4_STAGE_RHS + 1

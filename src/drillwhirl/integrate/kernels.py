@@ -5,6 +5,11 @@ callables; they know nothing about drillstrings.  The contract of the callables:
 
 ``rhs(t, u, args, out)``
     writes f(t, u) into ``out``.
+``rhs_stage(t, u, args, out)``
+    (optional; the fixed-grid driver) the same f(t, u), as the RK4 step calls it for its
+    three stages (one call site, in a loop).  A model gives a copy of ``rhs`` compiled
+    inline there (``inline="always"``): the step then holds no call, and the rest of the
+    kernels call ``rhs``.  Default: ``rhs``.
 ``switch(t, u, args, g)``
     writes the *switching functions* g_k(t, u) into ``g``.  The right-hand side must be
     smooth wherever no g_k changes sign; a sign change marks a non-smooth point

@@ -30,6 +30,9 @@ class Problem:
     ----------
     rhs, switch, guard : numba dispatchers
         See the kernel contract.
+    rhs_stage : numba dispatcher, optional
+        The same right-hand side as the RK4 step's stages call it (see the kernel
+        contract); default ``rhs``.
     freeze : numba dispatcher, optional
         Freezes the model's discrete state (contact modes) at located crossings;
         default :func:`~drillwhirl.integrate.kernels.no_freeze`.
@@ -78,6 +81,7 @@ class Problem:
     chart_rhs: Callable = kernels.no_chart_rhs
     chart_wprep: Callable = kernels.no_wprep
     chart_wsolve: Callable = kernels.no_wsolve
+    rhs_stage: Callable | None = None
 
 
 @dataclass(frozen=True)
@@ -180,7 +184,8 @@ def _generic(problem, options, t0, u, dt_out, n_out, atol, out_t, out_u, st):
         wprep = problem.wprep if problem.wprep is not None else kernels.no_wprep
         wsolve = problem.wsolve if problem.wsolve is not None else kernels.no_wsolve
         work = problem.work if problem.work is not None else np.zeros((1, 1, 1))
-        return fixed.run_rk4(problem.rhs, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
+        stage = problem.rhs_stage if problem.rhs_stage is not None else problem.rhs
+        return fixed.run_rk4(problem.rhs, stage, wprep, wsolve, problem.switch, problem.guard, problem.freeze,
                              problem.monitor, problem.step_limit, problem.chart, problem.chart_step, problem.chart_rhs,
                              problem.chart_wprep, problem.chart_wsolve, problem.args, work,
                              _PLACEHOLDER, problem.n_switch, float(t0), u, dt_out / stride, stride, n_out,

@@ -34,7 +34,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
+CALLABLES = ("rhs", "rhs_stage", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
              "chart_wprep", "chart_wsolve", "wprep", "wsolve")
 ENTRY_POINTS = ("run_rk4", "run_adaptive")
 """The kernels the solver calls from Python.  Every other function of a generated module
@@ -49,6 +49,9 @@ OPTIONAL = {"freeze": "no_freeze", "monitor": "no_monitor", "step_limit": "no_st
             "chart_step": "no_chart_step", "chart_rhs": "no_chart_rhs", "chart_wprep": "no_wprep",
             "chart_wsolve": "no_wsolve", "wprep": "no_wprep", "wsolve": "no_wsolve"}
 """Callables a model module may leave out: the kernels' do-nothing defaults are bound instead."""
+
+SAME_AS = {"rhs_stage": "rhs"}
+"""Callables a model module may leave out: its own callable of the other name is bound instead."""
 
 
 def _is_njit(d) -> bool:
@@ -202,11 +205,13 @@ def _source(model_module: str) -> str:
     ]
     model = importlib.import_module(model_module)
     own = [c for c in CALLABLES if hasattr(model, c)]
-    missing = [c for c in CALLABLES if c not in own]
+    aliased = [c for c in CALLABLES if c not in own and SAME_AS.get(c) in own]
+    missing = [c for c in CALLABLES if c not in own and c not in aliased]
     for c in missing:
         if c not in OPTIONAL:
             raise RuntimeError(f"specialise: {model_module} defines no {c}")
     head.append(f"from {model_module} import {', '.join(own)}")
+    head += [f"from {model_module} import {SAME_AS[c]} as {c}" for c in aliased]
     if missing:
         head.append(f"from {__package__}.kernels import "
                     + ", ".join(f"{OPTIONAL[c]} as {c}" for c in missing))

@@ -39,13 +39,20 @@ def _rk4_step(rhs, args, t, u, f0, h, k2, k3, k4, tmp, out):
     n = u.size
     for i in range(n):
         tmp[i] = u[i] + 0.5 * h * f0[i]
-    rhs(t + 0.5 * h, tmp, args, k2)
-    for i in range(n):
-        tmp[i] = u[i] + 0.5 * h * k2[i]
-    rhs(t + 0.5 * h, tmp, args, k3)
-    for i in range(n):
-        tmp[i] = u[i] + h * k3[i]
-    rhs(t + h, tmp, args, k4)
+    for s in range(3):
+        c = 1.0 if s == 2 else 0.5
+        rhs(t + c * h, tmp, args, out)
+        if s == 0:
+            for i in range(n):
+                k2[i] = out[i]
+                tmp[i] = u[i] + 0.5 * h * out[i]
+        elif s == 1:
+            for i in range(n):
+                k3[i] = out[i]
+                tmp[i] = u[i] + h * out[i]
+        else:
+            for i in range(n):
+                k4[i] = out[i]
     for i in range(n):
         out[i] = u[i] + h / 6.0 * (f0[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
 

@@ -55,7 +55,7 @@ LU_TINY = 1e-12     # a pivot below this (the operator is ~I + O(h²k_s/M̃)) re
 def contact_frame_to_cartesian(v, args, u):
     """The x, y frame state ``u`` of the contact-frame state ``v`` (every slot copied,
     the pushing discs' x, y, ẋ, ẏ rebuilt from ρ, φ, v_r, v_t)."""
-    n = args.table.lateral_mass.size
+    n = args.table.size
     o = state_offsets(n)
     mode = args.contact_mode
     for k in range(v.size):
@@ -77,7 +77,7 @@ def contact_frame_to_cartesian(v, args, u):
 def contact_frame_rates(v, u, args, du):
     """Turn ``du`` = f(u) (x, y frame) into the contact-frame rates of ``v`` in place
     (the pushing discs' four slots; ``u`` = the x, y state of ``v``)."""
-    n = args.table.lateral_mass.size
+    n = args.table.size
     o = state_offsets(n)
     mode = args.contact_mode
     for i in range(n):
@@ -102,7 +102,7 @@ def chart(t, u, f, args, v, fv, direction):
     ``direction`` > 0: (u, f) in the x, y frame → (v, fv) in the contact frame (whose
     rates :func:`~drillwhirl.model.dynamics.chart_rhs` gives).  ``direction`` ≤ 0: the
     contact-frame ``u`` → the x, y frame ``v`` (``f``, ``fv`` unused)."""
-    n = args.table.lateral_mass.size
+    n = args.table.size
     o = state_offsets(n)
     mode = args.contact_mode
     if direction <= 0:
@@ -162,11 +162,11 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
     drive = args.drive
     mode = args.contact_mode
     lu = args.chart_lu
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
-    tau = t - drive.t0[0]
-    psi = drive.psi0[0] + drive.omega0[0] * tau + 0.5 * drive.alpha[0] * tau * tau
-    psid = drive.omega0[0] + drive.alpha[0] * tau
+    tau = t - drive[0].t0
+    psi = drive[0].psi0 + drive[0].omega0 * tau + 0.5 * drive[0].alpha * tau * tau
+    psid = drive[0].omega0 + drive[0].alpha * tau
     for k in range(dfdt.size):
         dfdt[k] = 0.0
     ok = True
@@ -179,9 +179,9 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
         rho = v[o.x + i]
         vr = v[o.vx + i]
         vt = v[o.vy + i]
-        ks = tab.contact_stiffness[i]
-        cs = tab.contact_damping[i]
-        R = tab.radius[i]
+        ks = tab[i].contact_stiffness
+        cs = tab[i].contact_damping
+        R = tab[i].radius
         # kinematics, centripetal and Coriolis terms; rows/columns 0 ρ, 1 φ, 2 θ, 3 v_r, 4 v_t, 5 θ̇
         lu[i, 0, 3] = 1.0
         lu[i, 1, 0] = -vt / (rho * rho)
@@ -193,18 +193,18 @@ def chart_wprep(t, v, f, hg, args, work, dfdt):
         lu[i, 4, 3] = -vt / rho
         lu[i, 4, 4] = -vr / rho
         # the wall and friction forces through the inertia block
-        fn = pushing_normal_force(rho - tab.clearance[i], vr, ks, cs)
-        slip = ((psid + v[o.theta_rate + i]) * R + vt) / tab.slip_velocity[i]
-        dft_dfn = friction_force(slip, 1.0, tab.friction[i])               # ∂F_t/∂F_n
-        cf = friction_slope(slip, fn, tab.friction[i], tab.slip_velocity[i])  # −∂F_t/∂V_rel
+        fn = pushing_normal_force(rho - tab[i].clearance, vr, ks, cs)
+        slip = ((psid + v[o.theta_rate + i]) * R + vt) / tab[i].slip_velocity
+        dft_dfn = friction_force(slip, 1.0, tab[i].friction)               # ∂F_t/∂F_n
+        cf = friction_slope(slip, fn, tab[i].friction, tab[i].slip_velocity)  # −∂F_t/∂V_rel
         nx = lu[n + i, 2, 0]         # n̂ = (cos φ, sin φ), kept by chart() at the step start
         ny = lu[n + i, 2, 1]
-        a = psi + v[o.theta + i] + tab.phase[i]
+        a = psi + v[o.theta + i] + tab[i].phase
         sa = math.sin(a)
         ca = math.cos(a)
-        ub = tab.unbalance[i]
-        im = tab.inv_lateral_mass[i]
-        ij = tab.inv_effective_inertia[i]
+        ub = tab[i].unbalance
+        im = tab[i].inv_lateral_mass
+        ij = tab[i].inv_effective_inertia
         gn0, gn1, gn2 = _unit_response(-nx, -ny, 0.0, sa, ca, ub, im, ij, nx, ny)   # F_n pushes along −n̂
         gt0, gt1, gt2 = _unit_response(-ny, nx, R, sa, ca, ub, im, ij, nx, ny)      # F_t along t̂, torque R F_t
         _force_rows(lu, i, 3, gn0 + gt0 * dft_dfn, gt0, ks, cs, cf, R)    # rows v̇_r, v̇_t, θ̈: per newton
@@ -234,7 +234,7 @@ def chart_wsolve(work, r, out, args):
     every other slot unchanged (its row of J is zero)."""
     mode = args.contact_mode
     lu = args.chart_lu
-    n = args.table.lateral_mass.size
+    n = args.table.size
     o = state_offsets(n)
     for k in range(r.size):
         out[k] = r[k]
@@ -290,15 +290,15 @@ def chart_step(t, u, f, args):
     tab = args.table
     drive = args.drive
     mode = args.contact_mode
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
-    psid = drive.omega0[0] + drive.alpha[0] * (t - drive.t0[0])
-    lim = W_FREE / rule.free_rate[0] if rule.free_rate[0] > 0.0 else 1e300
-    if t - rule.last_event[0] < rule.memory[0]:
+    psid = drive[0].omega0 + drive[0].alpha * (t - drive[0].t0)
+    lim = W_FREE / rule[0].free_rate if rule[0].free_rate > 0.0 else 1e300
+    if t - rule[0].last_event < rule[0].memory:
         lim = 0.0
     pushing = 0
     for i in range(n):
-        if tab.contact_on[i] > 0.0:
+        if tab[i].contact_on > 0.0:
             if mode[i] > 0.0:
                 pushing += 1
                 x = u[o.x + i]
@@ -310,16 +310,16 @@ def chart_step(t, u, f, args):
                 vr = c * u[o.vx + i] + s * u[o.vy + i]
                 vt = -s * u[o.vx + i] + c * u[o.vy + i]
                 ar = c * f[o.vx + i] + s * f[o.vy + i] + vt * vt / rho         # v̇_r
-                wc = tab.wall_rate[i]
+                wc = tab[i].wall_rate
                 ring = (ar / (wc * wc)) ** 2 + (vr / wc) ** 2
-                if ring > (W_RINGING * (rho - tab.clearance[i])) ** 2:
+                if ring > (W_RINGING * (rho - tab[i].clearance)) ** 2:
                     lim = 0.0
                 rel = abs(psid + u[o.theta_rate + i] - vt / rho)
                 if rel > 0.0:
                     lim = min(lim, W_FORCING / rel)
-                slip = (psid + u[o.theta_rate + i]) * tab.radius[i] + vt
-                if abs(slip) > W_SLIDING_SLIP * tab.slip_velocity[i] and rule.free_rate[0] > 0.0:
-                    lim = min(lim, W_FREE_SLIDING / rule.free_rate[0])
+                slip = (psid + u[o.theta_rate + i]) * tab[i].radius + vt
+                if abs(slip) > W_SLIDING_SLIP * tab[i].slip_velocity and rule[0].free_rate > 0.0:
+                    lim = min(lim, W_FREE_SLIDING / rule[0].free_rate)
             else:
                 lim = 0.0
     return lim if pushing > 0 else 0.0

@@ -88,12 +88,12 @@ def rhs(t, u, args, du):
     """du/dt for the disc chain (see module docstring)."""
     tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
     drive, mode = args.drive, args.contact_mode
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
-    tau = t - drive.t0[0]
-    psi = drive.psi0[0] + drive.omega0[0] * tau + 0.5 * drive.alpha[0] * tau * tau
-    psid = drive.omega0[0] + drive.alpha[0] * tau
-    psidd = drive.alpha[0]
+    tau = t - drive[0].t0
+    psi = drive[0].psi0 + drive[0].omega0 * tau + 0.5 * drive[0].alpha * tau * tau
+    psid = drive[0].omega0 + drive[0].alpha * tau
+    psidd = drive[0].alpha
     wf = 0.0
     wo = 0.0
     tq_el_sum = 0.0
@@ -104,24 +104,24 @@ def rhs(t, u, args, du):
         vx = u[o.vx + i]
         vy = u[o.vy + i]
         w = u[o.theta_rate + i]
-        fx = tab.force_x[i]      # the constant lateral force (0 in a vertical hole)
-        fy = tab.force_y[i]
+        fx = tab[i].force_x      # the constant lateral force (0 in a vertical hole)
+        fy = tab[i].force_y
         tq = 0.0
         for j in range(n):
             fx -= K[i, j] * u[o.x + j]
             fy -= K[i, j] * u[o.y + j]
             tq -= Kt[i, j] * u[o.theta + j]
         tq_el_sum += tq
-        c = tab.lateral_damping[i]
-        ct = tab.torsional_damping[i]
+        c = tab[i].lateral_damping
+        ct = tab[i].torsional_damping
         fx -= c * vx
         fy -= c * vy
         tq -= ct * w
         spin = psid + w
         wo -= c * (vx * vx + vy * vy) + ct * w * spin
-        if tab.contact_on[i] > 0.0:
+        if tab[i].contact_on > 0.0:
             r2 = x * x + y * y
-            dl = tab.clearance[i]
+            dl = tab[i].clearance
             pushing = mode[i] > 0.0
             if (pushing or r2 > dl * dl) and r2 > 0.0:
                 rho = math.sqrt(r2)
@@ -131,22 +131,22 @@ def rhs(t, u, args, du):
                 ny = y * irho
                 rhod = nx * vx + ny * vy
                 if pushing:
-                    fn = pushing_normal_force(gap, rhod, tab.contact_stiffness[i], tab.contact_damping[i])
-                    wo -= tab.contact_damping[i] * rhod * rhod     # = (k_s gap − F_n) ρ̇: the dashpot
+                    fn = pushing_normal_force(gap, rhod, tab[i].contact_stiffness, tab[i].contact_damping)
+                    wo -= tab[i].contact_damping * rhod * rhod     # = (k_s gap − F_n) ρ̇: the dashpot
                 elif gap > 0.0:
-                    wo += tab.contact_stiffness[i] * gap * rhod     # released while penetrating: E holds ½k_s gap²
+                    wo += tab[i].contact_stiffness * gap * rhod     # released while penetrating: E holds ½k_s gap²
                 if pushing:
-                    R = tab.radius[i]
+                    R = tab[i].radius
                     vrel = spin * R + nx * vy - ny * vx
-                    ft = friction_force(vrel * tab.inv_slip_velocity[i], fn, tab.friction[i])
+                    ft = friction_force(vrel * tab[i].inv_slip_velocity, fn, tab[i].friction)
                     fx += -fn * nx - ft * ny
                     fy += -fn * ny + ft * nx
                     tq += R * ft
                     wf += ft * vrel
-        imt = tab.inv_lateral_mass[i]
-        ub = tab.unbalance[i]
-        jt = tab.torsional_inertia[i]
-        a = psi + th + tab.phase[i]
+        imt = tab[i].inv_lateral_mass
+        ub = tab[i].unbalance
+        jt = tab[i].torsional_inertia
+        a = psi + th + tab[i].phase
         s = math.sin(a)
         co = math.cos(a)
         mo2 = ub * spin * spin
@@ -154,7 +154,7 @@ def rhs(t, u, args, du):
         b1 = mo2 * co + mpp * s + fx
         b2 = mo2 * s - mpp * co + fy
         b3 = -jt * psidd + tq
-        thdd = (b3 + ub * (s * b1 - co * b2) * imt) * tab.inv_effective_inertia[i]
+        thdd = (b3 + ub * (s * b1 - co * b2) * imt) * tab[i].inv_effective_inertia
         du[o.x + i] = vx
         du[o.y + i] = vy
         du[o.theta + i] = w
@@ -165,8 +165,13 @@ def rhs(t, u, args, du):
     du[o.other_work] = wo + psid * tq_el_sum
 
 
-_rhs_inline = njit(cache=True, inline="always", fastmath={"contract", "arcp", "nsz"})(rhs.py_func)
-"""The same :func:`rhs`, compiled into :func:`chart_rhs` (a call passes ``args`` member by member)."""
+rhs_stage = njit(cache=True, inline="always", fastmath={"contract", "arcp", "nsz"})(rhs.py_func)
+"""The same :func:`rhs`, compiled inline where it is called: into the RK4 step's stage
+loop (the kernel contract's ``rhs_stage``) and into :func:`chart_rhs`.  A call of
+:func:`rhs` that LLVM does not inline keeps the reference counts of every array of
+``args`` around it (~0.2 µs per RK4 step, measured); inlined once here, the rest of the
+kernels can call :func:`rhs` without inlining it (a quarter of the first compilation).
+"""
 
 
 @njit(cache=True, inline="always")
@@ -176,7 +181,7 @@ def chart_rhs(t, v, args, dv):
     contact-frame rates."""
     u = args.chart_state
     contact_frame_to_cartesian(v, args, u)
-    _rhs_inline(t, u, args, dv)
+    rhs_stage(t, u, args, dv)
     contact_frame_rates(v, u, args, dv)
 
 
@@ -187,18 +192,18 @@ def switch(t, u, args, g):
     bound the stretches where the wall spring holds energy without pushing (just after a
     release), so that the energy bookkeeping is smooth inside every step too."""
     tab = args.table
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
     for i in range(n):
-        if tab.contact_on[i] > 0.0:
+        if tab[i].contact_on > 0.0:
             x = u[o.x + i]
             y = u[o.y + i]
             rho = math.sqrt(x * x + y * y)
             rhod = 0.0
             if rho > 1e-300:
                 rhod = (x * u[o.vx + i] + y * u[o.vy + i]) / rho
-            gap = rho - tab.clearance[i]
-            g[i] = contact_switch(gap, rhod, tab.contact_stiffness[i], tab.contact_damping[i])
+            gap = rho - tab[i].clearance
+            g[i] = contact_switch(gap, rhod, tab[i].contact_stiffness, tab[i].contact_damping)
             g[n + i] = gap
         else:
             g[i] = -1.0
@@ -214,7 +219,7 @@ def freeze(t, u, g, args):
     mode = args.contact_mode
     for i in range(mode.size):
         mode[i] = 1.0 if g[i] > 0.0 else 0.0
-    args.steps.last_event[0] = t
+    args.steps[0].last_event = t
 
 
 WALL_SAFETY = 0.8        # rk4r: fraction of RK4's stability limit of the wall mode / friction damper
@@ -247,42 +252,42 @@ def step_limit(t, u, args):
     with rk4 and followed by the small step.
     """
     rule = args.steps
-    near = t - rule.last_event[0] < rule.memory[0]     # (one exit: see monitor)
+    near = t - rule[0].last_event < rule[0].memory     # (one exit: see monitor)
     tab = args.table
     drive = args.drive
     mode = args.contact_mode
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
-    lim = rule.free_step[0]
-    tau = t - drive.t0[0]
-    psid = drive.omega0[0] + drive.alpha[0] * tau
+    lim = rule[0].free_step
+    tau = t - drive[0].t0
+    psid = drive[0].omega0 + drive[0].alpha * tau
     for i in range(n):
         spin = abs(psid + u[o.theta_rate + i])
         if spin > 0.0:
             lim = min(lim, 2.0 * math.pi / (WHIRL_STEPS * spin))
-        if tab.contact_on[i] > 0.0 and mode[i] <= 0.0:
+        if tab[i].contact_on > 0.0 and mode[i] <= 0.0:
             x = u[o.x + i]
             y = u[o.y + i]
-            if x * x + y * y > (NEAR_WALL * tab.clearance[i]) ** 2:
+            if x * x + y * y > (NEAR_WALL * tab[i].clearance) ** 2:
                 near = True         # free but near the wall: whether and how it touches decides the outcome
-        if tab.contact_on[i] > 0.0 and mode[i] > 0.0:
+        if tab[i].contact_on > 0.0 and mode[i] > 0.0:
             x = u[o.x + i]
             y = u[o.y + i]
             rho = math.sqrt(x * x + y * y)
-            lim = min(lim, WALL_SAFETY * 2.0 * math.sqrt(2.0) / tab.wall_rate[i])
+            lim = min(lim, WALL_SAFETY * 2.0 * math.sqrt(2.0) / tab[i].wall_rate)
             if rho > 0.0:
                 rhod = (x * u[o.vx + i] + y * u[o.vy + i]) / rho
-                fn = pushing_normal_force(rho - tab.clearance[i], rhod, tab.contact_stiffness[i],
-                                          tab.contact_damping[i])
-                lam = tab.friction_rate_per_n[i] * abs(fn)
+                fn = pushing_normal_force(rho - tab[i].clearance, rhod, tab[i].contact_stiffness,
+                                          tab[i].contact_damping)
+                lam = tab[i].friction_rate_per_n * abs(fn)
                 if lam > 0.0:
                     lim = min(lim, WALL_SAFETY * 2.785 / lam)
                     # RK4 misplaces the pressed radius by ≈ 0.02 (ω_c h)⁴ F_n/k_s (measured): keep
                     # 0.02 (ω_c h)⁴ F_n/(k_s δ), the whirl ratio's error, within 0.02·RADIUS_ERROR
-                    r4 = RADIUS_ERROR * tab.contact_stiffness[i] * tab.clearance[i] / abs(fn)
-                    lim = min(lim, math.sqrt(math.sqrt(r4)) / tab.wall_rate[i])
+                    r4 = RADIUS_ERROR * tab[i].contact_stiffness * tab[i].clearance / abs(fn)
+                    lim = min(lim, math.sqrt(math.sqrt(r4)) / tab[i].wall_rate)
             if spin > 0.0:
-                lim = min(lim, 2.0 * math.pi * tab.clearance[i] / (WHIRL_STEPS * spin * tab.radius[i]))
+                lim = min(lim, 2.0 * math.pi * tab[i].clearance / (WHIRL_STEPS * spin * tab[i].radius))
     return 0.0 if near else lim
 
 
@@ -308,7 +313,7 @@ def monitor(t_prev, t, u, g, args):
     tab = args.table
     mode = args.contact_mode
     diag = args.diagnostics
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
     # no early return: in Numba a ``return`` before the end of a function that unpacks
     # ``args`` costs ~0.4 us per call (measured); an empty loop before the window does not
@@ -318,15 +323,15 @@ def monitor(t_prev, t, u, g, args):
         rho = math.sqrt(x * x + y * y)
         if rho > diag[i, DIAG_MAX_RHO]:
             diag[i, DIAG_MAX_RHO] = rho
-        if tab.contact_on[i] > 0.0:
+        if tab[i].contact_on > 0.0:
             if mode[i] > 0.0:
                 diag[i, DIAG_CONTACT_TIME] += t - max(t_prev, t_from)
             elif g[i] > 0.0:
                 diag[i, DIAG_ONSETS] += 1.0
-            gap = rho - tab.clearance[i]
+            gap = rho - tab[i].clearance
             if gap > 0.0:
                 rhod = (x * u[o.vx + i] + y * u[o.vy + i]) / rho
-                fn = normal_force(gap, rhod, tab.contact_stiffness[i], tab.contact_damping[i])
+                fn = normal_force(gap, rhod, tab[i].contact_stiffness, tab[i].contact_damping)
                 if fn > diag[i, DIAG_MAX_FN]:
                     diag[i, DIAG_MAX_FN] = fn
 
@@ -335,12 +340,12 @@ def monitor(t_prev, t, u, g, args):
 def guard(t, u, args):
     """Index of the first disc whose radius exceeds its runaway limit, else -1."""
     tab = args.table
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
     for i in range(n):
         x = u[o.x + i]
         y = u[o.y + i]
-        if x * x + y * y > tab.max_radius[i] * tab.max_radius[i]:
+        if x * x + y * y > tab[i].max_radius * tab[i].max_radius:
             return i
     return -1
 
@@ -354,7 +359,7 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     args = pack(chain, max_radius_factor, free_step=free_step(chain), free_rate=free_rate(chain))
     # module=__name__: the integrators are specialised for this module's callables and
     # cached on disk (see drillwhirl.integrate.specialise)
-    return Problem(rhs=rhs, switch=switch, guard=guard, freeze=freeze, monitor=monitor, step_limit=step_limit,
+    return Problem(rhs=rhs, rhs_stage=rhs_stage, switch=switch, guard=guard, freeze=freeze, monitor=monitor, step_limit=step_limit,
                    chart=chart, chart_step=chart_step, chart_rhs=chart_rhs, chart_wprep=chart_wprep,
                    chart_wsolve=chart_wsolve, args=args, n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve,
                    work=make_work(chain.n), module=__name__)

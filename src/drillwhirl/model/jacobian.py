@@ -64,13 +64,13 @@ def _blocks(t, u, f, hg, args, S, Bq, Ab, dfdt):
     cost rodas5 a few per cent (the argument bundle is passed member by member)."""
     tab, K, Kt = args.table, args.lateral_stiffness, args.torsional_stiffness
     drive, mode = args.drive, args.contact_mode
-    n = tab.lateral_mass.size
+    n = tab.size
     m = 3 * n
     o = state_offsets(n)
-    tau = t - drive.t0[0]
-    psi = drive.psi0[0] + drive.omega0[0] * tau + 0.5 * drive.alpha[0] * tau * tau
-    psid = drive.omega0[0] + drive.alpha[0] * tau
-    psidd = drive.alpha[0]
+    tau = t - drive[0].t0
+    psi = drive[0].psi0 + drive[0].omega0 * tau + 0.5 * drive[0].alpha * tau * tau
+    psid = drive[0].omega0 + drive[0].alpha * tau
+    psidd = drive[0].alpha
     for i in range(m):
         for j in range(m):
             Bq[i, j] = 0.0
@@ -94,10 +94,10 @@ def _blocks(t, u, f, hg, args, S, Bq, Ab, dfdt):
         ax_ = f[o.vx + i]
         ay_ = f[o.vy + i]
         at_ = f[o.theta_rate + i]
-        mt = tab.lateral_mass[i]
-        ub = tab.unbalance[i]
-        jt = tab.torsional_inertia[i]
-        a = psi + th + tab.phase[i]
+        mt = tab[i].lateral_mass
+        ub = tab[i].unbalance
+        jt = tab[i].torsional_inertia
+        a = psi + th + tab[i].phase
         s = math.sin(a)
         co = math.cos(a)
         om = psid + w
@@ -116,27 +116,27 @@ def _blocks(t, u, f, hg, args, S, Bq, Ab, dfdt):
         Bq[iy, it] += da1
         Bq[it, it] += da2
         # velocity block (local)
-        cv00 = -tab.lateral_damping[i]; cv01 = 0.0; cv02 = 2.0 * ub * om * co
-        cv10 = 0.0; cv11 = -tab.lateral_damping[i]; cv12 = 2.0 * ub * om * s
-        cv20 = 0.0; cv21 = 0.0; cv22 = -tab.torsional_damping[i]
+        cv00 = -tab[i].lateral_damping; cv01 = 0.0; cv02 = 2.0 * ub * om * co
+        cv10 = 0.0; cv11 = -tab[i].lateral_damping; cv12 = 2.0 * ub * om * s
+        cv20 = 0.0; cv21 = 0.0; cv22 = -tab[i].torsional_damping
         # ∂b/∂Ψ̇ (for ramps): the Ω-dependent part
         dp0 = 2.0 * ub * om * co
         dp1 = 2.0 * ub * om * s
         dp2 = 0.0
         if mode[i] > 0.0:
             rho = math.sqrt(x * x + y * y)
-            gap = rho - tab.clearance[i]
+            gap = rho - tab[i].clearance
             if rho > 0.0:
                 nx = x / rho
                 ny = y / rho
                 rhod = nx * vx + ny * vy
-                ks = tab.contact_stiffness[i]
-                cs = tab.contact_damping[i]
+                ks = tab[i].contact_stiffness
+                cs = tab[i].contact_damping
                 fn = pushing_normal_force(gap, rhod, ks, cs)
-                R = tab.radius[i]
+                R = tab[i].radius
                 vrel = om * R + nx * vy - ny * vx
-                mud = tab.friction[i]
-                v0 = tab.slip_velocity[i]
+                mud = tab[i].friction
+                v0 = tab[i].slip_velocity
                 slip = vrel / v0                                 # (the rhs: vrel · 1/V_0; see contact.laws)
                 kap = friction_slope(slip, fn, mud, v0)          # −∂F_t/∂V_rel
                 ft = friction_force(slip, fn, mud)
@@ -212,7 +212,7 @@ def wprep(t, u, f, hg, args, work, dfdt):
     (A − hg B_v − hg² B_q) d_v = A r_v + hg B_q r_q,  d_q = r_q + hg d_v.
     ``work`` (see :func:`make_work`) receives the LU factors, pivots, A and B_q.
     """
-    m = 3 * args.table.lateral_mass.size
+    m = 3 * args.table.size
     S = work[0]
     Bq = work[1]
     Ab = work[2]
@@ -229,7 +229,7 @@ def wprep(t, u, f, hg, args, work, dfdt):
 @njit(cache=True)
 def wsolve(work, r, out, args):
     """Apply (I − hg J)⁻¹ prepared by :func:`wprep`; the work accumulators pass through."""
-    m = 3 * args.table.lateral_mass.size
+    m = 3 * args.table.size
     S = work[0]
     Bq = work[1]
     Ab = work[2]
@@ -280,7 +280,7 @@ def dense_jacobian(t: float, u: np.ndarray, f: np.ndarray, args) -> np.ndarray:
     """The Jacobian J = ∂f/∂u that :func:`wprep` factorises, as a dense (6N+2)×(6N+2)
     matrix (``f`` = rhs(t, u); the rows and columns of the accumulators are zero).  For
     tests: it assembles the blocks of :func:`wprep` as J = [[0, I], [A⁻¹ B_q, A⁻¹ B_v]]."""
-    n = args.table.lateral_mass.size
+    n = args.table.size
     m = 3 * n
     S, Bq, Ab = np.zeros((m, m)), np.zeros((m, m)), np.zeros((m, m))
     _blocks(float(t), np.ascontiguousarray(u, dtype=np.float64), np.ascontiguousarray(f, dtype=np.float64), 1.0,

@@ -1,14 +1,17 @@
 """The named interface between the model and its compiled kernels.
 
 Everything the compiled functions of :mod:`.dynamics`, :mod:`.jacobian` and
-:mod:`.observe` read is a :class:`KernelArgs`: named tuples of NumPy arrays, one name per
-quantity, so no kernel indexes a table column or a drive slot by number.
+:mod:`.observe` read is a :class:`KernelArgs`: a named tuple of NumPy arrays, with the
+parameters in record arrays (one named float64 field per quantity), so no kernel indexes
+a table column or a drive slot by number: a kernel reads ``tab[i].clearance``,
+``drive[0].omega0``; Python reads the same fields as arrays, ``args.table.clearance``
+(:class:`numpy.recarray`).
 
-* :class:`DiscTable` -- the per-disc parameters, one 1-D float64 array (length N) per
-  quantity, named as on :class:`~drillwhirl.model.chain.DiscChain` and
+* :class:`DiscTable` -- the per-disc parameters, one record per disc (N records of the
+  fields of :class:`DiscTable`), named as on :class:`~drillwhirl.model.chain.DiscChain` and
   :class:`~drillwhirl.model.chain.ContactLaw`, plus precomputed inverses (``inv_``).
 * :class:`Drive` -- the constants of the current drive segment
-  Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)², each a length-1 array so that
+  Ψ(t) = ψ₀ + Ω₀ (t − t₀) + ½ α (t − t₀)², one record, so that
   :func:`set_drive` rewrites them in place between calls of the integrators.
 * :class:`KernelArgs` -- the ``args`` of the kernel contract (see
   :mod:`drillwhirl.integrate.kernels`): table, lateral and torsional stiffness, drive,
@@ -25,6 +28,12 @@ quantity, so no kernel indexes a table column or a drive slot by number.
 Numba types these named tuples by their class, so the classes live at module level
 here: a compiled function taking them is cached on disk and found again by a later
 process.
+
+Why records and not one array per quantity: Numba passes every array of ``args`` to
+every compiled call as seven or more machine arguments.  With the 29 arrays the table,
+the drive and the step rule used to be, ``args`` was 279 machine arguments, and the
+first compilation of the kernels took about a quarter longer (``numba:compile`` events;
+the record fields cost nothing per step: ``benchmarks/bench_step.py``).
 """
 from __future__ import annotations
 
@@ -45,7 +54,7 @@ DIAG_COLUMNS = ("onsets", "contact_time_s", "max_normal_force_n", "max_rho_m")
 
 
 class DiscTable(NamedTuple):
-    """Per-disc parameters (each a float64 array of length N; SI units)."""
+    """The fields of the per-disc records ``KernelArgs.table`` (float64, SI units)."""
 
     lateral_mass: np.ndarray          # M̃ = M + m [kg]
     unbalance: np.ndarray             # m e [kg m]
@@ -71,7 +80,7 @@ class DiscTable(NamedTuple):
 
 
 class Drive(NamedTuple):
-    """Constants of the drive segment (each a float64 array of length 1)."""
+    """The fields of the drive record ``KernelArgs.drive`` (one record, float64)."""
 
     t0: np.ndarray        # segment start t₀ [s]
     psi0: np.ndarray      # Ψ(t₀) [rad]
@@ -80,8 +89,9 @@ class Drive(NamedTuple):
 
 
 class StepRule(NamedTuple):
-    """What :func:`drillwhirl.model.dynamics.step_limit` needs beside the table (each a
-    float64 array of length 1; ``last_event`` is rewritten by ``freeze``)."""
+    """The fields of the step-rule record ``KernelArgs.steps``: what
+    :func:`drillwhirl.model.dynamics.step_limit` needs beside the table (one record,
+    float64; ``last_event`` is rewritten by ``freeze``)."""
 
     free_step: np.ndarray     # largest step in free flight from the free modes [s]
     free_rate: np.ndarray     # fastest free (wall-less) lateral or torsional angular frequency [rad/s] (rk4w)
@@ -92,14 +102,14 @@ class StepRule(NamedTuple):
 class KernelArgs(NamedTuple):
     """The ``args`` every compiled callable of the model receives."""
 
-    table: DiscTable
+    table: np.recarray                # N records of the DiscTable fields
     lateral_stiffness: np.ndarray     # K, N×N [N/m]
     torsional_stiffness: np.ndarray   # K_t, N×N [N m/rad]
-    drive: Drive
+    drive: np.recarray                # 1 record of the Drive fields
     contact_mode: np.ndarray          # N: 1.0 while the wall pushes disc i (frozen per step)
     diagnostics: np.ndarray           # N×4: the DIAG_* columns, written by dynamics.monitor
     diagnostics_from: np.ndarray      # length 1: start of the analysed window [s]
-    steps: StepRule                   # the regime-aware step rule of rk4r and rk4w
+    steps: np.recarray                # 1 record of the StepRule fields: the regime-aware step rule of rk4r and rk4w
     chart_state: np.ndarray           # 6N+2: scratch, the x, y state of a contact-frame state
     chart_lu: np.ndarray              # (2N, 6, 6): the contact-frame W operator's LU per disc, then scratch
 
@@ -171,6 +181,17 @@ def split_state(u: np.ndarray) -> StateParts:
                       u[..., o.other_work])
 
 
+def records(values: NamedTuple) -> np.recarray:
+    """The record array of ``values`` (a :class:`DiscTable`, :class:`Drive` or
+    :class:`StepRule` of equal-length float64 columns): one aligned float64 field per
+    name, in order."""
+    dtype = np.dtype([(name, np.float64) for name in values._fields], align=True)
+    out = np.zeros(len(values[0]), dtype=dtype)
+    for name in values._fields:
+        out[name] = getattr(values, name)
+    return out.view(np.recarray)
+
+
 def _column(values, n: int) -> np.ndarray:
     a = np.empty(n)
     a[:] = values
@@ -222,20 +243,19 @@ def pack(chain, max_radius_factor: float | None = None, free_step: float = 0.05,
            / (torsional_inertia - unbalance ** 2 / lateral_mass)),
     )
     drive = Drive(np.zeros(1), np.zeros(1), np.zeros(1), np.zeros(1))
-    return KernelArgs(table=table,
+    return KernelArgs(table=records(table),
                       lateral_stiffness=np.array(chain.lateral_stiffness, dtype=np.float64, order="C"),
                       torsional_stiffness=np.array(chain.torsional_stiffness, dtype=np.float64, order="C"),
-                      drive=drive, contact_mode=np.zeros(n), diagnostics=np.zeros((n, len(DIAG_COLUMNS))),
+                      drive=records(drive), contact_mode=np.zeros(n), diagnostics=np.zeros((n, len(DIAG_COLUMNS))),
                       diagnostics_from=np.zeros(1),
-                      steps=StepRule(np.array([float(free_step)]), np.array([float(free_rate)]),
-                                     np.array([float(memory)]), np.zeros(1)),
+                      steps=records(StepRule(np.array([float(free_step)]), np.array([float(free_rate)]),
+                                             np.array([float(memory)]), np.zeros(1))),
                       chart_state=np.zeros(state_size(n)), chart_lu=np.zeros((2 * n, 6, 6)))
 
 
 def set_drive(args: KernelArgs, t0: float, psi0: float, omega0: float, alpha: float = 0.0) -> None:
     """Set the drive segment Ψ(t) = ψ₀ + Ω₀(t−t₀) + ½α(t−t₀)² (rad, rad/s, rad/s²) in place."""
-    d = args.drive
-    d.t0[0], d.psi0[0], d.omega0[0], d.alpha[0] = t0, psi0, omega0, alpha
+    args.drive[0] = Drive(t0, psi0, omega0, alpha)
 
 
 def reset_diagnostics(args: KernelArgs, t_from: float) -> None:

@@ -32,7 +32,7 @@ from .layout import KernelArgs, split_state, state_offsets
 @njit(cache=True)
 def _observe(U, psi, psid, tab, rho, fn, ft, vrel, spin):
     ns = U.shape[0]
-    n = tab.lateral_mass.size
+    n = tab.size
     o = state_offsets(n)
     for k in range(ns):
         for i in range(n):
@@ -46,14 +46,14 @@ def _observe(U, psi, psid, tab, rho, fn, ft, vrel, spin):
             rho[k, i] = r
             spin[k, i] = om
             f = 0.0
-            vr = om * tab.radius[i]
+            vr = om * tab[i].radius
             if r > 1e-300:
                 vr += (x * vy - y * vx) / r
             t = 0.0
-            if tab.contact_on[i] > 0.0 and r > tab.clearance[i]:
+            if tab[i].contact_on > 0.0 and r > tab[i].clearance:
                 rd = (x * vx + y * vy) / r
-                f = normal_force(r - tab.clearance[i], rd, tab.contact_stiffness[i], tab.contact_damping[i])
-                t = friction_force(vr / tab.slip_velocity[i], f, tab.friction[i])
+                f = normal_force(r - tab[i].clearance, rd, tab[i].contact_stiffness, tab[i].contact_damping)
+                t = friction_force(vr / tab[i].slip_velocity, f, tab[i].friction)
             fn[k, i] = f
             ft[k, i] = t
             vrel[k, i] = vr
@@ -63,7 +63,7 @@ def observe(U: np.ndarray, psi: np.ndarray, psid: np.ndarray, args: KernelArgs) 
     """Per sample and disc: radius ρ [m], wall force F_n [N], friction F_t [N] (along
     t̂), slip speed V_rel [m/s] and absolute spin Ψ̇+θ̇ [rad/s]."""
     tab = args.table
-    ns, n = U.shape[0], tab.lateral_mass.size
+    ns, n = U.shape[0], tab.size
     out = {k: np.empty((ns, n)) for k in ("rho", "fn", "ft", "vrel", "spin")}
     _observe(np.ascontiguousarray(U), np.ascontiguousarray(psi, dtype=float),
              np.ascontiguousarray(psid, dtype=float), tab, out["rho"], out["fn"], out["ft"], out["vrel"], out["spin"])
