@@ -28,12 +28,15 @@ import time
 
 import numpy as np
 
-MAX_RK4_RHS = 30.0     # rk4 step / rhs call at most (measured ~15-20 after the fix, ~70 before)
+MAX_RK4_RHS = 30.0     # rk4 step / rhs evaluation at most (measured ~12-18 after the fix, ~70 before)
 
 
 def _rhs_cost(prob, u0, calls: int = 2_000_000) -> float:
-    """Seconds per call of the model's rhs, in a compiled loop that changes the state at
-    every call (so that nothing is hoisted out of it)."""
+    """Seconds per evaluation of the model's rhs, in a compiled loop that changes the state
+    at every call (so that nothing is hoisted out of it).  The loop calls ``rhs_stage``,
+    the same function compiled inline, as the RK4 step's stages do: the figure is the
+    right-hand side's arithmetic, not the cost of a call (a call of ``rhs`` that LLVM does
+    not inline keeps the reference counts of ``args``: 45 against 28 ns measured)."""
     from numba import njit
 
     from drillwhirl.model import dynamics as dyn
@@ -43,7 +46,7 @@ def _rhs_cost(prob, u0, calls: int = 2_000_000) -> float:
         s = 0.0
         for k in range(n):
             u[0] += 1e-15
-            dyn.rhs(0.0, u, args, du)
+            dyn.rhs_stage(0.0, u, args, du)
             s += du[3]
         return s
 
