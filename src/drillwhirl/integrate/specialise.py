@@ -39,7 +39,7 @@ CALLABLES = ("rhs", "rhs_stage", "switch", "guard", "freeze", "monitor", "step_l
 ENTRY_POINTS = ("run_rk4", "run_adaptive")
 """The kernels the solver calls from Python.  Every other function of a generated module
 is reached only from these and is compiled without a CPython wrapper
-(``no_cpython_wrapper=True``): the wrapper unboxes the model's ``args`` (~36 arrays) from
+(``no_cpython_wrapper=True``): the wrapper unboxes the model's ``args`` (then ~36 arrays) from
 Python objects, and building the wrappers of the event and step kernels took about a
 third of the cold compilation (25.8 s against 18.2 s for the first two-disc hold,
 ``numba:compile`` events).  Such a function cannot be called from Python (it would crash

@@ -170,7 +170,8 @@ rhs_stage = njit(cache=True, inline="always", fastmath={"contract", "arcp", "nsz
 loop (the kernel contract's ``rhs_stage``) and into :func:`chart_rhs`.  A call of
 :func:`rhs` that LLVM does not inline keeps the reference counts of every array of
 ``args`` around it (~0.2 µs per RK4 step, measured); inlined once here, the rest of the
-kernels can call :func:`rhs` without inlining it (a quarter of the first compilation).
+kernels can call :func:`rhs` without inlining it (see :mod:`.layout` for what that saves
+of the first compilation).
 """
 
 

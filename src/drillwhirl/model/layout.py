@@ -30,10 +30,13 @@ here: a compiled function taking them is cached on disk and found again by a lat
 process.
 
 Why records and not one array per quantity: Numba passes every array of ``args`` to
-every compiled call as seven or more machine arguments.  With the 29 arrays the table,
-the drive and the step rule used to be, ``args`` was 279 machine arguments, and the
-first compilation of the kernels took about a quarter longer (``numba:compile`` events;
-the record fields cost nothing per step: ``benchmarks/bench_step.py``).
+every compiled call as 7 (1-D) to 11 (3-D) machine arguments.  With the 29 arrays the
+table, the drive and the step rule used to be, ``args`` was 262 machine arguments (80
+now); LLVM's inliner counts each as a saving of inlining, so it inlined the right-hand
+side into every caller, cold event code included.  Together with the RK4 stages' own
+inline right-hand side (``dynamics.rhs_stage``) the first compilation went from
+17.2–18.7 s to 14.2–15.6 s (``benchmarks/bench_compile.py``, alternating runs); the
+record fields cost nothing per step (``benchmarks/bench_step.py``).
 """
 from __future__ import annotations
 
