@@ -63,6 +63,15 @@ def _run(cache: str) -> dict:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def verdict(cold: list[dict], warm: list[dict], limit_s: float = MAX_COMPILE_S) -> bool:
+    """The must: the fastest of the cold runs compiled at most ``limit_s`` seconds, and no
+    warm run compiled anything (every kernel loaded from the cache).  ``cold`` and
+    ``warm`` are the runs' records (``compile_s`` [s] each)."""
+    if not cold or len(warm) != len(cold):
+        raise ValueError(f"verdict needs one warm run per cold run, got {len(cold)} cold and {len(warm)} warm")
+    return min(r["compile_s"] for r in cold) <= limit_s and all(w["compile_s"] == 0.0 for w in warm)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeats", type=int, default=3, help="cold runs (each on an empty cache) [-]")
@@ -80,7 +89,7 @@ def main(argv=None) -> int:
         print(f"  {s:6.2f} s  {name}")
     ratio = cold[best]["wall_s"] / warm[best]["wall_s"]
     c = cold[best]["compile_s"]
-    ok = c <= MAX_COMPILE_S and all(w["compile_s"] == 0.0 for w in warm)
+    ok = verdict(cold, warm)
     print(f"\ncold/warm wall ratio {ratio:.2f} (warm: imports, cache loading and the 20 s hold)")
     every = ", ".join(f"{r['compile_s']:.1f}" for r in cold)
     print(f"issue 14: the cold start compiles <= {MAX_COMPILE_S:.0f} s, and a warm start nothing: "
