@@ -294,6 +294,18 @@ def test_events_land_on_a_known_crossing(bounce, path, options):
         assert tr.stats["accepted_steps"] < 0.3 * 0.6 / 1e-3
 
 
+def test_a_model_without_rhs_stage_gets_its_rhs_for_the_rk4_stages(bounce):
+    """rhs_stage is optional (specialise.SAME_AS): the bounce model defines none, so its
+    rhs is bound under that name, and the generic path passes rhs (the rk4 runs above
+    land on the exact crossing through both)."""
+    assert not hasattr(bounce, "rhs_stage")
+    text = specialise._source(BOUNCE_MODULE)
+    assert f"from {BOUNCE_MODULE} import rhs as rhs_stage" in text.splitlines()
+    defaults = next(line for line in text.splitlines() if line.startswith("from drillwhirl.integrate.kernels"))
+    assert "rhs_stage" not in defaults
+    assert _bounce_problem(bounce, None).rhs_stage is None
+
+
 def test_specialised_module_is_rewritten_for_a_new_model_source(bounce, tmp_path):
     """The generated file embeds a fingerprint of the model source, so editing the model
     rewrites it (and Numba, which checks only that file's stamp, recompiles)."""

@@ -29,8 +29,9 @@ def _sign_changed(g0, g1):
 
 
 @njit
-def run_rk4(rhs, rhs_stage, wprep, wsolve, switch, guard, freeze, monitor, step_limit, chart, chart_step, chart_rhs, chart_wprep,
-            chart_wsolve, args, work, tab, n_switch, t0, u, h, stride, n_out, m_min, w_steps, out_t, out_u, stats):
+def run_rk4(rhs, rhs_stage, wprep, wsolve, switch, guard, freeze, monitor, step_limit, chart, chart_step, chart_rhs,
+            chart_wprep, chart_wsolve, args, work, tab, n_switch, t0, u, h, stride, n_out, m_min, w_steps, out_t, out_u,
+            stats):
     """Classical RK4 (order 4) on a grid of base steps ``h``, with located switching events.
 
     Covers ``n_out*stride`` base steps from ``t0``; stores the state every ``stride``
@@ -43,7 +44,9 @@ def run_rk4(rhs, rhs_stage, wprep, wsolve, switch, guard, freeze, monitor, step_
     follows the regime the model reports (long in free flight and sustained contact,
     m_min base steps around impacts) and every step still ends on the base grid.  ``u`` holds
     the initial state on entry and the final state on exit.  A step with a crossing inside
-    is split there (at most MAX_SPLITS times).
+    is split there (at most MAX_SPLITS times).  The RK4 step's three stages evaluate
+    ``rhs_stage`` (the model's inline copy of ``rhs``, see the kernel contract); everything
+    else calls ``rhs``.
 
     With ``w_steps`` (``rk4w``) the model's ``chart_step`` is asked too, at the start of
     every output interval: where it allows a longer step than ``step_limit``, the

@@ -34,8 +34,8 @@ import tempfile
 import threading
 from pathlib import Path
 
-CALLABLES = ("rhs", "rhs_stage", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step", "chart_rhs",
-             "chart_wprep", "chart_wsolve", "wprep", "wsolve")
+CALLABLES = ("rhs", "rhs_stage", "switch", "guard", "freeze", "monitor", "step_limit", "chart", "chart_step",
+             "chart_rhs", "chart_wprep", "chart_wsolve", "wprep", "wsolve")
 ENTRY_POINTS = ("run_rk4", "run_adaptive")
 """The kernels the solver calls from Python.  Every other function of a generated module
 is reached only from these and is compiled without a CPython wrapper

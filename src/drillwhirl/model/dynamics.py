@@ -360,7 +360,8 @@ def make_problem(chain: DiscChain, frequency_hz: float = 1.0, max_radius_factor:
     args = pack(chain, max_radius_factor, free_step=free_step(chain), free_rate=free_rate(chain))
     # module=__name__: the integrators are specialised for this module's callables and
     # cached on disk (see drillwhirl.integrate.specialise)
-    return Problem(rhs=rhs, rhs_stage=rhs_stage, switch=switch, guard=guard, freeze=freeze, monitor=monitor, step_limit=step_limit,
-                   chart=chart, chart_step=chart_step, chart_rhs=chart_rhs, chart_wprep=chart_wprep,
-                   chart_wsolve=chart_wsolve, args=args, n_switch=2 * chain.n, scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve,
-                   work=make_work(chain.n), module=__name__)
+    return Problem(rhs=rhs, rhs_stage=rhs_stage, switch=switch, guard=guard, freeze=freeze, monitor=monitor,
+                   step_limit=step_limit, chart=chart, chart_step=chart_step, chart_rhs=chart_rhs,
+                   chart_wprep=chart_wprep, chart_wsolve=chart_wsolve, args=args, n_switch=2 * chain.n,
+                   scale=state_scale(chain, frequency_hz), wprep=wprep, wsolve=wsolve, work=make_work(chain.n),
+                   module=__name__)
